@@ -1,0 +1,1 @@
+"""Benchmarks: commands that print figures and write them to a file (never timed tests)."""

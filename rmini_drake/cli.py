@@ -1,0 +1,41 @@
+"""The `rmini` command line."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+
+from rmini_drake.commands import bench_ik, model
+from rmini_drake.errors import RminiUserError
+
+COMMANDS = [model, bench_ik]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rmini",
+        description="r_mini: a 6-DOF arm planning around moving obstacles, as a Drake diagram.")
+    subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for command in COMMANDS:
+        command.add_parser(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    # Drake's INFO lines (context allocation) are noise to a user; keep warnings.
+    logging.getLogger("drake").setLevel(logging.WARNING)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except RminiUserError as error:
+        print(f"rmini: error: {error}", file=sys.stderr)
+        return error.exit_code
+    except KeyboardInterrupt:
+        print("rmini: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
