@@ -4,34 +4,34 @@
 <robot name="r_mini">
   <link name="r_mini_base">
     <inertial>
-      <origin xyz="0 0 0.06" rpy="0 0 0"/>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.0036375" ixy="0" ixz="0" iyy="0.0036375" iyz="0" izz="0.003675"/>
+      <inertia ixx="0.0030875" ixy="0" ixz="0" iyy="0.0030875" iyz="0" izz="0.003675"/>
     </inertial>
     <visual name="r_mini_base_visual0">
-      <origin xyz="0 0 0.06" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.12"/></geometry>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.1"/></geometry>
       <material name="r_mini_base_material"><color rgba="0.25 0.25 0.28 1"/></material>
     </visual>
     <collision name="r_mini_base_collision0">
-      <origin xyz="0 0 0.06" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.12"/></geometry>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.1"/></geometry>
     </collision>
   </link>
   <link name="r_mini_link1">
     <inertial>
-      <origin xyz="0 0 -0.02" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.035" rpy="0 0 0"/>
       <mass value="0.9"/>
-      <inertia ixx="0.00156" ixy="0" ixz="0" iyy="0.00156" iyz="0" izz="0.00162"/>
+      <inertia ixx="0.0020775" ixy="0" ixz="0" iyy="0.0020775" iyz="0" izz="0.00162"/>
     </inertial>
     <visual name="r_mini_link1_visual0">
-      <origin xyz="0 0 -0.02" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.1"/></geometry>
+      <origin xyz="0 0 -0.035" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.13"/></geometry>
       <material name="r_mini_link1_material"><color rgba="0.85 0.45 0.1 1"/></material>
     </visual>
     <collision name="r_mini_link1_collision0">
-      <origin xyz="0 0 -0.02" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.1"/></geometry>
+      <origin xyz="0 0 -0.035" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.13"/></geometry>
     </collision>
   </link>
   <link name="r_mini_link2">

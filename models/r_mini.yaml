@@ -61,12 +61,12 @@ links:
     mass: 1.5
     color: [0.25, 0.25, 0.28, 1.0]
     shapes:
-      - {cylinder: {radius: 0.07, length: 0.12}, xyz: [0, 0, 0.06], rpy: [0, 0, 0]}
+      - {cylinder: {radius: 0.07, length: 0.10}, xyz: [0, 0, 0.05], rpy: [0, 0, 0]}
   r_mini_link1:  # shoulder turret; carries the joint-2 stepper
     mass: 0.9
     color: [0.85, 0.45, 0.10, 1.0]
     shapes:
-      - {cylinder: {radius: 0.06, length: 0.10}, xyz: [0, 0, -0.02], rpy: [0, 0, 0]}
+      - {cylinder: {radius: 0.06, length: 0.13}, xyz: [0, 0, -0.035], rpy: [0, 0, 0]}
   r_mini_link2:  # upper arm, 0.373 m along -x2; carries the joint-3 stepper
     mass: 0.7
     color: [0.90, 0.90, 0.92, 1.0]

@@ -7,7 +7,7 @@ import pytest
 
 from rmini_drake.arm_model import ArmKinematics
 from rmini_drake.newton_ik import NewtonIk
-from rmini_drake.planning_world import CollisionSettings, PlanningWorld
+from rmini_drake.planning.world import CollisionSettings, PlanningWorld
 from rmini_drake.robot_description import load_robot_description
 
 logging.getLogger("drake").setLevel(logging.WARNING)

@@ -9,7 +9,7 @@ from rmini_drake.model_facts import jacobian_rank_report, solve_eq41_poses, wris
 from rmini_drake.newton_ik import NewtonIk
 from rmini_drake.paper import BENCHMARK_BOX_POSE, BENCHMARK_BOX_SIZE
 from rmini_drake.paths import ROBOT_DESCRIPTION_YAML, ROBOT_URDF
-from rmini_drake.planning_world import CollisionSettings, PlacedObstacle, PlanningWorld
+from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
 from rmini_drake.robot_description import load_robot_description
 from rmini_drake.shapes import ShapeSpec

@@ -1,5 +1,11 @@
 """The planning world: r_mini, a floor and obstacles, behind Drake's SceneGraphCollisionChecker.
 
+Edges are *certified*, not just sampled: every configuration is checked with a clearance
+margin m (padding on all robot pairs), and an edge is sampled so that no point of the arm
+moves more than 2 m between samples (`displacement_bound`). Any configuration between two
+samples is within m of one of them, so if every sample keeps clearance m the whole edge
+is collision-free: thin obstacles cannot slip between samples, at any edge length.
+
 Static obstacles are welded to the world. Moving obstacles are free bodies of the
 checker's plant, so their pose is part of every configuration the checker sees
 (DESIGN §3b: poses set in the checker's contexts do not stick). A checker configuration
@@ -12,6 +18,7 @@ interpolated along with the arm).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,7 +31,10 @@ from pydrake.planning import (LinearDistanceAndInterpolationProvider, RobotDiagr
 from pydrake.common import Parallelism
 
 from rmini_drake.arm_model import add_r_mini
+from rmini_drake.errors import RminiUserError
 from rmini_drake.paths import ROBOT_URDF
+from rmini_drake.planning.displacement_bound import joint_displacement_bounds
+from rmini_drake.robot_description import RobotDescription, load_robot_description
 from rmini_drake.shapes import FLOOR_SIZE, ShapeSpec
 
 # Where an obstacle that is not (yet) in the scene is parked: far below the floor.
@@ -42,10 +52,17 @@ class PlacedObstacle:
 
 @dataclass(frozen=True)
 class CollisionSettings:
-    edge_step_size: float = 0.05  # rad of arm motion between edge samples
-    env_padding: float = 0.0  # m added around arm-vs-environment pairs
-    self_padding: float = 0.0  # m added around arm-vs-arm pairs
+    # Clearance margin (m): every checked configuration keeps this distance from the
+    # scene and between non-adjacent links; edges are sampled at most 2 * margin of
+    # point motion apart, which certifies them collision-free.
+    margin: float = 0.015
     parallelism: bool = True  # batched checks use all cores
+
+    def validate(self, where: str = "collision") -> CollisionSettings:
+        if not (math.isfinite(self.margin) and self.margin > 0):
+            raise RminiUserError(f"{where}.margin: must be a positive distance in metres, "
+                                 f"got {self.margin!r}")
+        return self
 
 
 OBSTACLE_COLOR = np.array([0.55, 0.25, 0.75, 0.6])
@@ -63,8 +80,10 @@ class PlanningWorld:
     def __init__(self, static_obstacles: list[PlacedObstacle] = (),
                  moving_obstacles: list[PlacedObstacle] = (),
                  settings: CollisionSettings = CollisionSettings(),
-                 urdf_path: Path | str = ROBOT_URDF):
-        self.settings = settings
+                 urdf_path: Path | str = ROBOT_URDF, description: RobotDescription | None = None):
+        self.settings = settings.validate()
+        self.displacement_bounds = joint_displacement_bounds(description or load_robot_description())
+        self.samples_checked = 0  # configurations checked by edge_free / edges_free
         self.static_obstacles = list(static_obstacles)
         self.moving_obstacles = list(moving_obstacles)
         builder = RobotDiagramBuilder(time_step=0.0)
@@ -99,9 +118,9 @@ class PlanningWorld:
             robot_model_instances=[self.arm],
             distance_and_interpolation_provider=LinearDistanceAndInterpolationProvider(
                 self.plant, weights),
-            edge_step_size=settings.edge_step_size,
-            env_collision_padding=settings.env_padding,
-            self_collision_padding=settings.self_padding,
+            edge_step_size=0.05,  # replaced per edge by edge_free()
+            env_collision_padding=settings.margin,
+            self_collision_padding=settings.margin,
             implicit_context_parallelism=Parallelism.Max() if settings.parallelism else Parallelism(1),
         )
         self._template = self.full_configuration(np.zeros(6))
@@ -127,6 +146,35 @@ class PlanningWorld:
         return bool(self.checker.CheckConfigCollisionFree(
             self.full_configuration(q_arm, obstacle_positions)))
 
+    def edge_samples(self, qa, qb, obstacles_a=None, obstacles_b=None) -> int:
+        """Intervals needed to certify the straight edge qa -> qb (obstacles moving along too)."""
+        motion = float(self.displacement_bounds @ np.abs(np.asarray(qb) - np.asarray(qa)))
+        if obstacles_a is not None and obstacles_b is not None:
+            for pa, pb in zip(obstacles_a, obstacles_b):
+                if pa is not None and pb is not None:
+                    motion += float(np.linalg.norm(np.asarray(pb) - np.asarray(pa)))
+        return max(1, math.ceil(motion / (2.0 * self.settings.margin)))
+
+    def edge_free(self, qa, qb, obstacles_a=None, obstacles_b=None) -> bool:
+        """Certified check of the straight joint-space edge qa -> qb.
+
+        obstacles_a/_b: moving-obstacle positions at the two ends (None: absent); the
+        obstacles are interpolated along with the arm, giving a space-time check.
+        """
+        qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
+        intervals = self.edge_samples(qa, qb, obstacles_a, obstacles_b)
+        self.samples_checked += intervals + 1
+        full_a = self.full_configuration(qa, obstacles_a)
+        full_b = self.full_configuration(qb, obstacles_b if obstacles_b is not None else obstacles_a)
+        arm_distance = float(np.linalg.norm(qb - qa))
+        if arm_distance < 1e-9:
+            # Only the obstacles move: Drake's arm-weighted metric sees a zero-length edge.
+            samples = [full_a + (full_b - full_a) * s for s in np.linspace(0.0, 1.0, intervals + 1)]
+            return bool(all(self.checker.CheckConfigsCollisionFree(samples)))
+        # Drake samples ceil(distance / step) intervals; make that exactly `intervals`.
+        self.checker.set_edge_step_size(arm_distance / intervals * (1.0 - 1e-9))
+        return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+
     def colliding_pairs(self, q_arm, obstacle_positions=None) -> list[tuple[str, str]]:
         """Names of the geometry pairs in contact at q (for error messages and tests)."""
         plant, context = self.plant, self.checker.plant_context()
@@ -140,8 +188,8 @@ class PlanningWorld:
         return sorted(set(pairs))
 
     def clearance(self, q_arm, obstacle_positions=None) -> float:
-        """Smallest signed distance between the arm and anything it may touch (m)."""
+        """Smallest signed distance (m, margin not subtracted) between the arm and anything it may touch."""
         clearance = self.checker.CalcRobotClearance(
             self.full_configuration(q_arm, obstacle_positions), 10.0)
-        distances = clearance.distances()
-        return float(np.min(distances)) if len(distances) else float("inf")
+        distances = clearance.distances()  # Drake reports distance minus padding
+        return float(np.min(distances)) + self.settings.margin if len(distances) else float("inf")
