@@ -5,8 +5,12 @@ VENV ?= .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | cksum | cut -d' ' -f1)
 BIN := $(VENV)/bin
 PYTEST_ARGS ?=
+# The mplib benchmark peer pins numpy < 2: it gets its own environment.
+PEER_PYTHON ?= python3
+PEER_VENV := .venv-mplib
+PEER_STAMP := $(PEER_VENV)/.installed-mplib-0.2.1
 
-.PHONY: demo test lint bench clean-venv
+.PHONY: demo test lint bench peer-env clean-venv
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -15,18 +19,26 @@ $(STAMP): pyproject.toml
 	@rm -f $(VENV)/.installed-*
 	@touch $@
 
+$(PEER_STAMP):
+	@test -x $(PEER_VENV)/bin/python || $(PEER_PYTHON) -m venv $(PEER_VENV)
+	$(PEER_VENV)/bin/python -m pip install --quiet "mplib==0.2.1" "numpy<2"
+	@touch $@
+
+peer-env: $(PEER_STAMP)
+
 demo: $(STAMP)
 	$(BIN)/rmini model check
 
-test: $(STAMP)
+test: $(STAMP) $(PEER_STAMP)
 	$(BIN)/ruff check rmini_drake tests
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check rmini_drake tests
 
-bench: $(STAMP)
-	$(BIN)/rmini bench-ik
+bench: $(STAMP) $(PEER_STAMP)
+	$(BIN)/rmini bench-ik --output results/bench_ik
+	$(BIN)/rmini bench scenarios/seed_benchmark.yaml --peer mplib --output results/bench
 
 clean-venv:
-	rm -rf $(VENV)
+	rm -rf $(VENV) $(PEER_VENV)

@@ -1,10 +1,4 @@
-import subprocess
-import sys
-
-
-def run_rmini(*args):
-    return subprocess.run([sys.executable, "-m", "rmini_drake.cli", *args], capture_output=True,
-                          text=True, timeout=600)
+from helpers import run_rmini
 
 
 def test_help_lists_the_commands():

@@ -1,0 +1,215 @@
+"""The planner benchmark (the paper's §4.1, Fig. 5): N queries per planner on a scenario.
+
+Every query plans the scenario's initial -> goal from scratch. The initial and goal poses
+are resolved to joints once (Newton IK, nearest branch; its time is reported apart), so
+a query's planning time covers planning, simplification and the re-verification of the
+returned path. Figures are computed in this run only, and the peer (mplib), when asked
+for, plans the same joint-space query in the same run.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from rmini_drake.atomic_files import atomic_write, atomic_write_text
+from rmini_drake.paper import FIG5_MEAN_PLANNING_TIME_S
+from rmini_drake.planning.motion_planner import MotionPlanner, seed_ompl
+from rmini_drake.scenario.loader import LoadedScenario, PlanningProblem, build_planning_problem
+
+CSV_COLUMNS = ("planner", "query", "solved", "planning_time_s", "path_length_rad", "waypoints",
+               "collision_checks", "reason")
+DEFAULT_PLANNERS = ("RRT", "RRTConnect", "PRM", "RRTstar", "KPIECE1", "BKPIECE1", "LBKPIECE1")
+
+
+@dataclass
+class PlannerFigures:
+    planner: str
+    queries: int
+    solved: int
+    mean_s: float | None
+    median_s: float | None
+    p95_s: float | None
+    median_path_length_rad: float | None
+    median_collision_checks: float | None
+
+    @classmethod
+    def from_rows(cls, planner: str, rows: list[dict]) -> PlannerFigures:
+        solved = [r for r in rows if r["solved"]]
+        times = np.array([r["planning_time_s"] for r in rows])
+        return cls(planner, len(rows), len(solved),
+                   float(times.mean()) if len(times) else None,
+                   float(np.median(times)) if len(times) else None,
+                   float(np.percentile(times, 95)) if len(times) else None,
+                   float(np.median([r["path_length_rad"] for r in solved])) if solved else None,
+                   float(np.median([r["collision_checks"] for r in rows])) if rows else None)
+
+
+@dataclass
+class BenchmarkReport:
+    scenario: str
+    seed: int
+    queries: int
+    time_limit_s: float
+    margin_m: float
+    start_q: list[float]
+    goal_q: list[float]
+    goal_ik_time_s: float
+    checker_configs_per_second: float
+    rows: list[dict] = field(default_factory=list)
+    figures: list[PlannerFigures] = field(default_factory=list)
+    peer: dict | None = None
+
+
+def measure_checker_throughput(problem: PlanningProblem, count: int = 4000, seed: int = 0) -> float:
+    """Batched collision checks per second on random in-limit configurations of this scene."""
+    world = problem.world
+    rng = np.random.default_rng(seed)
+    lower, upper = problem.ik.lower, problem.ik.upper
+    configs = [world.full_configuration(rng.uniform(lower, upper)) for _ in range(count)]
+    world.checker.CheckConfigsCollisionFree(configs[:100])  # warm up the per-thread contexts
+    began = time.perf_counter()
+    world.checker.CheckConfigsCollisionFree(configs)
+    return count / (time.perf_counter() - began)
+
+
+def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries: int,
+                          time_limit_s: float, seed: int, progress: bool = True) -> BenchmarkReport:
+    seed_ompl(seed)
+    problem = build_planning_problem(scenario)
+    probe = MotionPlanner(problem.world, scenario.planner_settings(planners[0], time_limit_s), problem.ik)
+    _, goal_ik_time = probe.resolve_goal(problem.goal, problem.start_q)
+    report = BenchmarkReport(scenario=scenario.spec.name, seed=seed, queries=queries, time_limit_s=time_limit_s,
+                             margin_m=problem.world.settings.margin, start_q=problem.start_q.tolist(),
+                             goal_q=problem.goal_q.tolist(), goal_ik_time_s=goal_ik_time,
+                             checker_configs_per_second=measure_checker_throughput(problem, seed=seed))
+    bar = tqdm(total=len(planners) * queries, desc="planning", unit="query", disable=not progress,
+               leave=False)
+    for name in planners:
+        planner = MotionPlanner(problem.world, scenario.planner_settings(name, time_limit_s), problem.ik)
+        rows = []
+        for query in range(queries):
+            bar.set_postfix_str(name)
+            result = planner.plan(problem.start_q, problem.goal)
+            rows.append({"planner": name, "query": query, "solved": result.solved,
+                         "planning_time_s": result.planning_time_s,
+                         "path_length_rad": result.path_length_rad if result.solved else None,
+                         "waypoints": result.waypoints, "collision_checks": result.collision_checks,
+                         "reason": result.reason})
+            bar.update(1)
+        report.rows += rows
+        report.figures.append(PlannerFigures.from_rows(name, rows))
+    bar.close()
+    return report
+
+
+def _ms(value: float | None) -> str:
+    return "-" if value is None else f"{1e3 * value:.2f}"
+
+
+def format_summary(report: BenchmarkReport) -> str:
+    lines = [f"# Planner benchmark: {report.scenario}", "",
+             f"{report.queries} queries per planner, {report.time_limit_s:g} s limit each, seed {report.seed}. "
+             f"Start and goal joints resolved once by Newton IK ({1e3 * report.goal_ik_time_s:.1f} ms): "
+             f"start {np.round(report.start_q, 4).tolist()}, goal {np.round(report.goal_q, 4).tolist()}.",
+             "",
+             f"Collision checking: Drake SceneGraphCollisionChecker, clearance margin {report.margin_m} m; "
+             f"edges certified by sampling at most {2 * report.margin_m:.3f} m of point motion apart "
+             f"(no point of the arm moves more than that between samples, so no obstacle can be skipped). "
+             f"Batched throughput on this scene: {report.checker_configs_per_second:,.0f} configurations/s.",
+             "", "Planning time = planning + simplification + re-verification of the returned path.", "",
+             "| planner | success | mean ms | median ms | p95 ms | paper mean ms | median path rad | median checks |",
+             "|---|---|---|---|---|---|---|---|"]
+    for f in report.figures:
+        paper = FIG5_MEAN_PLANNING_TIME_S.get(f.planner)
+        lines.append(f"| {f.planner} | {f.solved}/{f.queries} | {_ms(f.mean_s)} | {_ms(f.median_s)} | "
+                     f"{_ms(f.p95_s)} | {_ms(paper)} | "
+                     f"{'-' if f.median_path_length_rad is None else f'{f.median_path_length_rad:.2f}'} | "
+                     f"{'-' if f.median_collision_checks is None else f'{f.median_collision_checks:.0f}'} |")
+    if report.peer is not None:
+        lines += ["", *format_peer(report)]
+    return "\n".join(lines) + "\n"
+
+
+def format_peer(report: BenchmarkReport) -> list[str]:
+    peer = report.peer
+    lines = [f"## Peer: mplib {peer.get('mplib_version')} ({peer.get('planner')}), same queries, same run", ""]
+    if peer.get("error"):
+        return lines + [f"Not available: {peer['error']}"]
+    ours = next((f for f in report.figures if f.planner == peer.get("planner")), None)
+    solved = sum(r["solved"] for r in peer["rows"])
+    lines += [f"- mplib: {solved}/{len(peer['rows'])} solved, median {_ms(peer['median_s'])} ms, "
+              f"p95 {_ms(peer['p95_s'])} ms; {peer.get('paths_colliding_when_densely_checked')} of its "
+              f"paths collide when re-checked every {peer.get('dense_check_step_rad')} rad.",
+              f"- mplib's resolution: OMPL's default 1 % of each joint's range per check "
+              f"(up to {peer.get('resolution_max_euclidean_step_rad', float('nan')):.3f} rad Euclidean "
+              f"between checks), no padding; ours: certified, <= {2 * report.margin_m:.3f} m of point "
+              f"motion between checks with a {report.margin_m} m margin."]
+    if ours is not None and ours.median_s and peer.get("median_s"):
+        lines.append(f"- ratio of medians (mplib / ours): {peer['median_s'] / ours.median_s:.1f}x")
+    return lines
+
+
+def _write_csv(report: BenchmarkReport, path: Path) -> None:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS)
+    writer.writeheader()
+    for row in report.rows:
+        writer.writerow({k: row[k] for k in CSV_COLUMNS})
+    if report.peer and not report.peer.get("error"):
+        for row in report.peer["rows"]:
+            writer.writerow({"planner": f"mplib:{report.peer['planner']}", "query": row["query"],
+                             "solved": row["solved"], "planning_time_s": row["planning_time_s"],
+                             "path_length_rad": row["path_length_rad"], "waypoints": row["waypoints"],
+                             "collision_checks": "", "reason": row.get("status", "")})
+    atomic_write_text(path, buffer.getvalue())
+
+
+def _write_plot(report: BenchmarkReport, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels, data = [], []
+    for f in report.figures:
+        labels.append(f.planner)
+        data.append([r["planning_time_s"] for r in report.rows if r["planner"] == f.planner])
+    if report.peer and not report.peer.get("error"):
+        labels.append(f"mplib {report.peer['planner']}")
+        data.append([r["planning_time_s"] for r in report.peer["rows"]])
+    fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(labels)), 4.5))
+    ax.boxplot(data, showfliers=True)
+    ax.set_xticks(range(1, len(labels) + 1), labels, rotation=30, ha="right")
+    ax.set_yscale("log")
+    ax.set_ylabel("planning time [s] (log)")
+    ax.set_title(f"{report.scenario}: {report.queries} queries per planner")
+    marked = False
+    for i, label in enumerate(labels, start=1):
+        if label in FIG5_MEAN_PLANNING_TIME_S:
+            ax.scatter([i], [FIG5_MEAN_PLANNING_TIME_S[label]], marker="*", s=160, color="crimson", zorder=3,
+                       label=None if marked else "paper Fig. 5 mean (MoveIt)")
+            marked = True
+    if marked:
+        ax.legend(loc="upper left")
+    ax.grid(True, which="both", axis="y", alpha=0.3)
+    fig.tight_layout()
+    atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=120))
+    plt.close(fig)
+
+
+def write_report(report: BenchmarkReport, output: Path) -> Path:
+    """bench.csv, bench.json, bench.png, then summary.md (written last: the run is complete)."""
+    output.mkdir(parents=True, exist_ok=True)
+    _write_csv(report, output / "bench.csv")
+    as_dict = {k: v for k, v in report.__dict__.items() if k != "figures"}
+    as_dict["figures"] = [f.__dict__ for f in report.figures]
+    atomic_write_text(output / "bench.json", json.dumps(as_dict, indent=2, default=float) + "\n")
+    _write_plot(report, output / "bench.png")
+    return atomic_write_text(output / "summary.md", format_summary(report))

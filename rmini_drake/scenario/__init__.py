@@ -1,0 +1,1 @@
+"""Scenario files: typed schema, loading with located errors, validation."""

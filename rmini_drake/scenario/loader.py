@@ -1,0 +1,157 @@
+"""Scenario files -> validated scenario and the planning problem it poses.
+
+`load_scenario` reads and validates a file (every error names the file and the key).
+`build_planning_problem` builds the planning world of the scenario and resolves its
+initial and goal targets to joints, failing with a located error when a target is
+unreachable or in collision.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rmini_drake.errors import RminiUserError, located
+from rmini_drake.newton_ik import NewtonIk
+from rmini_drake.paths import REPO_ROOT
+from rmini_drake.planning.joint_space import PlannerSettings
+from rmini_drake.planning.goals import GoalResolver
+from rmini_drake.planning.motion_planner import check_planner_name
+from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+from rmini_drake.poses import pose_from_paper_form
+from rmini_drake.robot_description import load_robot_description
+from rmini_drake.scenario.schema import Scenario, TargetSpec
+from rmini_drake.scenario.typed_yaml import load_typed_yaml
+from rmini_drake.shapes import ShapeSpec
+
+
+@dataclass(frozen=True)
+class LoadedScenario:
+    path: Path
+    spec: Scenario
+    robot_model: Path
+    static_obstacles: tuple[PlacedObstacle, ...]
+
+    @property
+    def source(self) -> str:
+        return str(self.path)
+
+    def planner_settings(self, name: str | None = None, time_limit_s: float | None = None) -> PlannerSettings:
+        p = self.spec.planner
+        return PlannerSettings(name=name or p.name,
+                               time_limit_s=p.time_limit_s if time_limit_s is None else time_limit_s,
+                               simplify=p.simplify, rope_shortcuts=p.rope_shortcuts, range=p.range)
+
+    def collision_settings(self) -> CollisionSettings:
+        return CollisionSettings(margin=self.spec.planner.margin_m)
+
+
+def _validate_target(source: str, key: str, target: TargetSpec, lower, upper) -> None:
+    if bool(target.pose) == bool(target.joints):
+        raise located(source, key, "give exactly one of 'pose' [qx, qy, qz, qw, x, y, z] or 'joints' (6 values)")
+    if target.pose:
+        pose_from_paper_form(target.pose, f"{source}: {key}.pose")
+    else:
+        if len(target.joints) != 6:
+            raise located(source, f"{key}.joints", f"expected 6 joint values, got {len(target.joints)}")
+        q = np.array(target.joints)
+        outside = np.flatnonzero((q < lower) | (q > upper))
+        if len(outside):
+            i = int(outside[0])
+            raise located(source, f"{key}.joints[{i}]",
+                          f"{q[i]:.4f} rad is outside joint{i + 1}'s limits [{lower[i]:.4f}, {upper[i]:.4f}]")
+
+
+def _resolve_model_path(source: str, text: str) -> Path:
+    path = Path(text)
+    if not path.is_absolute():
+        path = REPO_ROOT / path
+    if not path.is_file():
+        raise located(source, "robot_model", f"model file not found: {path}")
+    return path
+
+
+def load_scenario(path: Path | str) -> LoadedScenario:
+    """Reads and validates a scenario file."""
+    path = Path(path)
+    spec = load_typed_yaml(path, Scenario)
+    source = str(path)
+    if not spec.name:
+        spec = dataclasses.replace(spec, name=path.stem)
+    model = _resolve_model_path(source, spec.robot_model)
+    description = load_robot_description()
+    _validate_target(source, "initial", spec.initial, description.lower_limits, description.upper_limits)
+    _validate_target(source, "goal", spec.goal, description.lower_limits, description.upper_limits)
+    obstacles, names = [], set()
+    for i, obstacle in enumerate(spec.static_obstacles):
+        key = f"static_obstacles[{i}]"
+        name = obstacle.name or f"obstacle{i}"
+        if name in names or name == "floor":
+            raise located(source, f"{key}.name", f"duplicate or reserved obstacle name {name!r}")
+        names.add(name)
+        try:
+            shape = ShapeSpec.parse(obstacle.shape, obstacle.size, f"{source}: {key}")
+        except RminiUserError:
+            raise
+        obstacles.append(PlacedObstacle(name, shape, pose_from_paper_form(obstacle.pose, f"{source}: {key}.pose")))
+    planner = spec.planner
+    try:
+        check_planner_name(planner.name)
+    except RminiUserError as error:
+        raise located(source, "planner.name", str(error)) from None
+    for field_name in ("time_limit_s", "margin_m"):
+        if getattr(planner, field_name) <= 0:
+            raise located(source, f"planner.{field_name}", f"must be positive, got {getattr(planner, field_name)}")
+    if planner.range < 0:
+        raise located(source, "planner.range", f"must be >= 0, got {planner.range}")
+    return LoadedScenario(path=path, spec=spec, robot_model=model, static_obstacles=tuple(obstacles))
+
+
+@dataclass
+class PlanningProblem:
+    """A scenario's world and its start and goal, resolved to joints."""
+
+    scenario: LoadedScenario
+    world: PlanningWorld
+    ik: NewtonIk
+    start_q: np.ndarray
+    goal: object  # pose (7 values) or joints (6 values), as the scenario gave it
+    goal_q: np.ndarray  # the goal joints a joint-space planner uses (nearest branch to start)
+
+
+def _describe_contacts(world: PlanningWorld, q) -> str:
+    pairs = world.colliding_pairs(q)
+    if pairs:
+        return "in collision: " + ", ".join(f"{a} / {b}" for a, b in pairs[:3])
+    return f"closer than the {world.settings.margin} m clearance margin (planner.margin_m) to an obstacle or link"
+
+
+def resolve_target(world: PlanningWorld, resolver: GoalResolver, source: str, key: str,
+                   target: TargetSpec, seed_q: np.ndarray) -> np.ndarray:
+    goal = target.pose if target.pose else target.joints
+    resolution = resolver.resolve(goal, seed_q)
+    if resolution.q is not None:
+        return resolution.q
+    if resolution.reason == "goal unreachable":
+        raise located(source, f"{key}.pose", "unreachable: the Newton IK found no solution within the joint limits")
+    if target.joints:
+        raise located(source, f"{key}.joints", _describe_contacts(world, np.array(target.joints)))
+    raise located(source, f"{key}.pose", f"every one of the {resolution.solutions_found} IK solutions is "
+                  "in collision or within the clearance margin")
+
+
+def build_planning_problem(scenario: LoadedScenario, parallelism: bool = True) -> PlanningProblem:
+    """World + start/goal joints. The initial pose is solved from `home` (nearest branch)."""
+    settings = dataclasses.replace(scenario.collision_settings(), parallelism=parallelism)
+    world = PlanningWorld(list(scenario.static_obstacles), settings=settings, urdf_path=scenario.robot_model)
+    ik = NewtonIk()
+    resolver = GoalResolver(ik, world)
+    home = ik.kinematics.description.configurations["home"]
+    spec = scenario.spec
+    start_q = resolve_target(world, resolver, scenario.source, "initial", spec.initial, home)
+    goal_q = resolve_target(world, resolver, scenario.source, "goal", spec.goal, start_q)
+    goal = spec.goal.pose if spec.goal.pose else spec.goal.joints
+    return PlanningProblem(scenario, world, ik, start_q, goal, goal_q)

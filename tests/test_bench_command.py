@@ -1,0 +1,39 @@
+import csv
+
+from helpers import REPO, run_rmini
+
+SCENARIO = REPO / "scenarios" / "seed_benchmark.yaml"
+
+
+def _run(tmp_path, name, seed=3, planners="RRTConnect,PRM"):
+    out = tmp_path / name
+    result = run_rmini("bench", SCENARIO, "--planners", planners, "--queries", "3", "--seed", seed,
+                       "--no-progress", "--output", out)
+    assert result.returncode == 0, result.stderr
+    return out, result
+
+
+def test_bench_writes_csv_summary_and_plot(tmp_path):
+    out, result = _run(tmp_path, "a")
+    rows = list(csv.DictReader((out / "bench.csv").open()))
+    assert len(rows) == 6
+    assert set(rows[0]) == {"planner", "query", "solved", "planning_time_s", "path_length_rad", "waypoints",
+                            "collision_checks", "reason"}
+    assert all(r["solved"] == "True" for r in rows)
+    summary = (out / "summary.md").read_text()
+    assert "| RRTConnect | 3/3 |" in summary and "| PRM | 3/3 |" in summary
+    assert "configurations/s" in summary
+    assert (out / "bench.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "nanobind" not in result.stderr
+
+
+def test_same_seed_gives_the_same_paths(tmp_path):
+    # PRM is left out: OMPL grows its roadmap in a second thread, so it is not reproducible.
+    def paths(out):
+        return [(r["planner"], r["path_length_rad"], r["waypoints"], r["collision_checks"])
+                for r in csv.DictReader((out / "bench.csv").open())]
+    first, _ = _run(tmp_path, "first", planners="RRTConnect,RRT,KPIECE1")
+    second, _ = _run(tmp_path, "second", planners="RRTConnect,RRT,KPIECE1")
+    other, _ = _run(tmp_path, "other", seed=4, planners="RRTConnect,RRT,KPIECE1")
+    assert paths(first) == paths(second)
+    assert paths(first) != paths(other)

@@ -1,0 +1,26 @@
+"""The mplib peer runs as a real separate environment and process (`make peer-env`)."""
+
+import pytest
+from helpers import REPO, run_rmini
+
+from rmini_drake.benchmarks.mplib_peer import PEER_PYTHON
+
+
+@pytest.mark.skipif(not PEER_PYTHON.exists(), reason="mplib peer environment missing: run `make peer-env`")
+def test_bench_compares_with_mplib_on_the_same_queries(tmp_path):
+    out = tmp_path / "peer"
+    result = run_rmini("bench", REPO / "scenarios" / "seed_benchmark.yaml", "--planners", "RRTConnect",
+                       "--queries", "3", "--peer", "mplib", "--no-progress", "--output", out)
+    assert result.returncode == 0, result.stderr
+    summary = (out / "summary.md").read_text()
+    assert "Peer: mplib 0.2.1 (RRTConnect)" in summary
+    assert "ratio of medians (mplib / ours)" in summary
+    rows = (out / "bench.csv").read_text().splitlines()
+    assert sum(line.startswith("mplib:RRTConnect,") for line in rows) == 3
+
+
+def test_missing_peer_environment_is_a_clear_error(tmp_path):
+    from rmini_drake.benchmarks.mplib_peer import run_mplib_peer
+    from rmini_drake.errors import RminiUserError
+    with pytest.raises(RminiUserError, match="make peer-env"):
+        run_mplib_peer(None, "RRTConnect", 1, 1.0, 0, python=tmp_path / "no-python")
