@@ -183,6 +183,48 @@
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265" upper="3.14159265" velocity="2" effort="1"/>
   </joint>
+  <transmission name="joint1_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="joint1">
+      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="joint1_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <transmission name="joint2_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="joint2">
+      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="joint2_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <transmission name="joint3_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="joint3">
+      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="joint3_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <transmission name="joint4_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="joint4">
+      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="joint4_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <transmission name="joint5_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="joint5">
+      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="joint5_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <transmission name="joint6_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="joint6">
+      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>
+    </joint>
+    <actuator name="joint6_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
   <link name="r_mini_tool"/>
   <joint name="r_mini_tool_weld" type="fixed">
     <parent link="r_mini_link6"/>

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from xml.etree import ElementTree
 from pathlib import Path
 
 import numpy as np
@@ -22,13 +23,28 @@ from rmini_drake.robot_description import RobotDescription, load_robot_descripti
 BASE_LINK = "r_mini_base"
 
 
+def _without_collision_geometry(urdf_text: str) -> str:
+    root = ElementTree.fromstring(urdf_text)
+    for link in root.iter("link"):
+        for collision in link.findall("collision"):
+            link.remove(collision)
+    return ElementTree.tostring(root, encoding="unicode")
+
+
 def add_r_mini(plant: MultibodyPlant, urdf_path: Path | str = ROBOT_URDF,
-               base_pose: RigidTransform | None = None) -> ModelInstanceIndex:
-    """Adds r_mini to an unfinalised plant, base welded to the world; returns its instance."""
+               base_pose: RigidTransform | None = None, collision_geometry: bool = True) -> ModelInstanceIndex:
+    """Adds r_mini to an unfinalised plant, base welded to the world; returns its instance.
+
+    collision_geometry=False loads the visual model only: a simulated arm that needs no
+    contact then costs the plant no geometry queries per step.
+    """
     urdf_path = Path(urdf_path)
     if not urdf_path.is_file():
         raise RminiUserError(f"{urdf_path}: robot model file not found")
-    (instance,) = Parser(plant).AddModels(str(urdf_path))
+    if collision_geometry:
+        (instance,) = Parser(plant).AddModels(str(urdf_path))
+    else:
+        (instance,) = Parser(plant).AddModelsFromString(_without_collision_geometry(urdf_path.read_text()), "urdf")
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(BASE_LINK, instance),
                      base_pose if base_pose is not None else RigidTransform())
     return instance

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 
-from rmini_drake.commands import bench, bench_ik, model
+from rmini_drake.commands import bench, bench_ik, diagram, experiment, model, run
 from rmini_drake.errors import RminiUserError
 
-COMMANDS = [model, bench, bench_ik]
+COMMANDS = [model, run, experiment, bench, bench_ik, diagram]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -37,5 +38,18 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def entry_point() -> None:
+    """Console-script entry: exits without interpreter teardown.
+
+    Drake diagrams keep planners (and so OMPL objects) alive until the interpreter tears
+    down, where OMPL's nanobind bindings report them as "leaked" on stderr, burying the
+    command's own last lines. The command has finished and flushed its files by then.
+    """
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry_point()

@@ -114,6 +114,15 @@ def generate_urdf(description: RobotDescription) -> str:
                   f'    <limit lower="{limits.lower:.12g}" upper="{limits.upper:.12g}" '
                   f'velocity="{limits.velocity:.12g}" effort="{limits.effort:.12g}"/>',
                   "  </joint>"]
+    for row in description.dh:
+        # An actuator per joint (Drake creates one from each SimpleTransmission).
+        lines += [f'  <transmission name="{row.joint}_transmission">',
+                  "    <type>transmission_interface/SimpleTransmission</type>",
+                  f'    <joint name="{row.joint}">',
+                  "      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>",
+                  "    </joint>",
+                  f'    <actuator name="{row.joint}_actuator"><mechanicalReduction>1</mechanicalReduction></actuator>',
+                  "  </transmission>"]
     lines += [f'  <link name="{description.tool_frame}"/>',
               f'  <joint name="{description.tool_frame}_weld" type="fixed">',
               f'    <parent link="{description.links[-1].name}"/>',

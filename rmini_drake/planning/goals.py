@@ -17,6 +17,7 @@ from rmini_drake.errors import RminiUserError
 from rmini_drake.newton_ik import NewtonIk
 from rmini_drake.planning.results import GOAL_IN_COLLISION, GOAL_UNREACHABLE
 from rmini_drake.planning.world import PlanningWorld
+from rmini_drake.poses import as_rigid_transform
 
 GOAL_IK_TOLERANCE = 1e-6
 NUM_BRANCH_SEEDS = 48
@@ -55,6 +56,14 @@ class GoalResolver:
         self.world = world
         lower, upper = ik.lower, ik.upper
         self._seeds = lower + _halton(NUM_BRANCH_SEEDS, 6) * (upper - lower)
+        self._branches: dict[tuple, list[np.ndarray]] = {}  # pose -> IK solutions from the fixed seeds
+
+    def _fixed_seed_solutions(self, goal) -> list[np.ndarray]:
+        """IK solutions from the fixed seeds; the scene does not matter, so they are cached per pose."""
+        key = tuple(np.round(as_rigid_transform(goal).GetAsMatrix4().ravel(), 12))
+        if key not in self._branches:
+            self._branches[key] = [r.q for r in self.ik.solve_all(goal, self._seeds, tolerance=GOAL_IK_TOLERANCE)]
+        return self._branches[key]
 
     def resolve(self, goal, start_q: np.ndarray, obstacle_positions=None) -> GoalResolution:
         if not is_pose_goal(goal):
@@ -63,11 +72,13 @@ class GoalResolver:
                 raise RminiUserError(f"goal: expected 6 finite joint values or a 7-number pose, got {goal!r}")
             free = self.world.config_free(q, obstacle_positions)
             return GoalResolution(q if free else None, "" if free else GOAL_IN_COLLISION, 1)
-        seeds = [np.asarray(start_q, dtype=float)] + list(self._seeds)
-        solutions = self.ik.solve_all(goal, seeds, tolerance=GOAL_IK_TOLERANCE)
+        solutions = list(self._fixed_seed_solutions(goal))
+        from_start = self.ik.solve(goal, np.asarray(start_q, dtype=float), tolerance=GOAL_IK_TOLERANCE)
+        if from_start.converged and not any(np.max(np.abs(from_start.q - q)) < 1e-3 for q in solutions):
+            solutions.append(from_start.q)
         if not solutions:
             return GoalResolution(None, GOAL_UNREACHABLE, 0)
-        free = [s.q for s in solutions if self.world.config_free(s.q, obstacle_positions)]
+        free = [q for q in solutions if self.world.config_free(q, obstacle_positions)]
         if not free:
             return GoalResolution(None, GOAL_IN_COLLISION, len(solutions))
         nearest = min(free, key=lambda q: float(np.linalg.norm(q - start_q)))

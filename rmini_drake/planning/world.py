@@ -92,17 +92,13 @@ class PlanningWorld:
         world = plant.world_body()
         _register(plant, world, RigidTransform([0, 0, -FLOOR_SIZE[2] / 2]),
                   ShapeSpec("box", FLOOR_SIZE).to_drake(), "floor", FLOOR_COLOR)
+        # Each obstacle is a body of its own (static ones welded to the world), so distance
+        # queries can tell the obstacles apart from each other and from the floor.
+        self.obstacle_bodies = {}
         for obstacle in self.static_obstacles:
-            _register(plant, world, obstacle.pose, obstacle.shape.to_drake(), obstacle.name,
-                      OBSTACLE_COLOR)
-        self._moving_bodies = []
-        for obstacle in self.moving_obstacles:
-            instance = plant.AddModelInstance(obstacle.name)
-            body = plant.AddRigidBody(obstacle.name, instance,
-                                      SpatialInertia(1.0, np.zeros(3), UnitInertia(0.01, 0.01, 0.01)))
-            _register(plant, body, RigidTransform(), obstacle.shape.to_drake(), obstacle.name,
-                      OBSTACLE_COLOR)
-            self._moving_bodies.append(body)
+            body = self._add_obstacle_body(plant, obstacle)
+            plant.WeldFrames(world.body_frame(), body.body_frame(), obstacle.pose)
+        self._moving_bodies = [self._add_obstacle_body(plant, obstacle) for obstacle in self.moving_obstacles]
         plant.Finalize()
         self.diagram = builder.Build()
         self.plant = self.diagram.plant()
@@ -124,6 +120,14 @@ class PlanningWorld:
             implicit_context_parallelism=Parallelism.Max() if settings.parallelism else Parallelism(1),
         )
         self._template = self.full_configuration(np.zeros(6))
+
+    def _add_obstacle_body(self, plant, obstacle: PlacedObstacle):
+        instance = plant.AddModelInstance(obstacle.name)
+        body = plant.AddRigidBody(obstacle.name, instance,
+                                  SpatialInertia(1.0, np.zeros(3), UnitInertia(0.01, 0.01, 0.01)))
+        _register(plant, body, RigidTransform(), obstacle.shape.to_drake(), obstacle.name, OBSTACLE_COLOR)
+        self.obstacle_bodies[obstacle.name] = body
+        return body
 
     def full_configuration(self, q_arm, obstacle_positions=None) -> np.ndarray:
         """The checker's q: arm joints plus each moving obstacle at the given position.

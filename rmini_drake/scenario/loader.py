@@ -26,6 +26,25 @@ from rmini_drake.robot_description import load_robot_description
 from rmini_drake.scenario.schema import Scenario, TargetSpec
 from rmini_drake.scenario.typed_yaml import load_typed_yaml
 from rmini_drake.shapes import ShapeSpec
+from rmini_drake.simulation.obstacle_motion import HarmonicMotion, WaypointMotion
+
+
+PLANNING_MODES = ("paper",)
+LATENCY_MODELS = ("measured", "fixed")
+
+
+@dataclass(frozen=True)
+class MovingObstacleDef:
+    """A validated moving obstacle: its shape and its motion (a function of sim time)."""
+
+    name: str
+    shape: ShapeSpec
+    motion: HarmonicMotion | WaypointMotion
+    appear_time_s: float
+
+    @property
+    def placed(self) -> PlacedObstacle:
+        return PlacedObstacle(self.name, self.shape)
 
 
 @dataclass(frozen=True)
@@ -34,6 +53,7 @@ class LoadedScenario:
     spec: Scenario
     robot_model: Path
     static_obstacles: tuple[PlacedObstacle, ...]
+    moving_obstacles: tuple[MovingObstacleDef, ...] = ()
 
     @property
     def source(self) -> str:
@@ -97,6 +117,17 @@ def load_scenario(path: Path | str) -> LoadedScenario:
         except RminiUserError:
             raise
         obstacles.append(PlacedObstacle(name, shape, pose_from_paper_form(obstacle.pose, f"{source}: {key}.pose")))
+    for i, target in enumerate(spec.intermediate):
+        _validate_target(source, f"intermediate[{i}]", target, description.lower_limits, description.upper_limits)
+    moving = []
+    for i, obstacle in enumerate(spec.moving_obstacles):
+        key = f"moving_obstacles[{i}]"
+        name = obstacle.name or f"moving{i}"
+        if name in names or name == "floor":
+            raise located(source, f"{key}.name", f"duplicate or reserved obstacle name {name!r}")
+        names.add(name)
+        moving.append(_moving_obstacle(source, key, name, obstacle))
+    _validate_run_settings(source, spec)
     planner = spec.planner
     try:
         check_planner_name(planner.name)
@@ -107,7 +138,71 @@ def load_scenario(path: Path | str) -> LoadedScenario:
             raise located(source, f"planner.{field_name}", f"must be positive, got {getattr(planner, field_name)}")
     if planner.range < 0:
         raise located(source, "planner.range", f"must be >= 0, got {planner.range}")
-    return LoadedScenario(path=path, spec=spec, robot_model=model, static_obstacles=tuple(obstacles))
+    return LoadedScenario(path=path, spec=spec, robot_model=model, static_obstacles=tuple(obstacles),
+                          moving_obstacles=tuple(moving))
+
+
+def _vector3(source, key, values) -> np.ndarray:
+    if len(values) != 3:
+        raise located(source, key, f"expected [x, y, z], got {values}")
+    return np.array(values, dtype=float)
+
+
+def _moving_obstacle(source, key, name, obstacle) -> MovingObstacleDef:
+    shape = ShapeSpec.parse(obstacle.shape, obstacle.size, f"{source}: {key}")
+    if obstacle.appear_time_s < 0:
+        raise located(source, f"{key}.appear_time_s", f"must not be negative, got {obstacle.appear_time_s}")
+    if (obstacle.harmonic is None) == (obstacle.waypoints is None):
+        raise located(source, key, "give exactly one motion: 'harmonic' or 'waypoints'")
+    if obstacle.harmonic is not None:
+        h = obstacle.harmonic
+        center = _vector3(source, f"{key}.harmonic.center", h.center)
+        axis = _vector3(source, f"{key}.harmonic.axis", h.axis)
+        if np.linalg.norm(axis) < 1e-9:
+            raise located(source, f"{key}.harmonic.axis", "must not be the zero vector")
+        for field_name in ("amplitude_m", "frequency_hz"):
+            if getattr(h, field_name) < 0:
+                raise located(source, f"{key}.harmonic.{field_name}",
+                              f"must not be negative, got {getattr(h, field_name)}")
+        motion = HarmonicMotion(center, axis, h.amplitude_m, h.frequency_hz, h.phase_rad, obstacle.appear_time_s)
+    else:
+        w = obstacle.waypoints
+        if len(w.points) < 2 or len(w.points) != len(w.times_s):
+            raise located(source, f"{key}.waypoints", "need at least 2 points and one time per point")
+        points = [_vector3(source, f"{key}.waypoints.points[{j}]", p) for j, p in enumerate(w.points)]
+        times = np.array(w.times_s)
+        if times[0] != 0 or np.any(np.diff(times) <= 0):
+            raise located(source, f"{key}.waypoints.times_s", f"must start at 0 and strictly increase, got {w.times_s}")
+        motion = WaypointMotion(points, times, w.loop, obstacle.appear_time_s)
+    return MovingObstacleDef(name, shape, motion, obstacle.appear_time_s)
+
+
+def _validate_run_settings(source: str, spec: Scenario) -> None:
+    if not 0 < spec.speed_scaling <= 1:
+        raise located(source, "speed_scaling",
+                      f"must be in (0, 1] (a fraction of the velocity limits), got {spec.speed_scaling}")
+    if spec.duration_s <= 0:
+        raise located(source, "duration_s", f"must be positive, got {spec.duration_s}")
+    planning = spec.planning
+    if planning.mode not in PLANNING_MODES:
+        raise located(source, "planning.mode",
+                      f"unknown mode {planning.mode!r} (choose from {', '.join(PLANNING_MODES)})")
+    if planning.latency not in LATENCY_MODELS:
+        raise located(source, "planning.latency", f"unknown latency model {planning.latency!r} "
+                      f"(choose from {', '.join(LATENCY_MODELS)})")
+    for field_name in ("fixed_latency_s", "retry_delay_s"):
+        if getattr(planning, field_name) < 0:
+            raise located(source, f"planning.{field_name}",
+                          f"must not be negative, got {getattr(planning, field_name)}")
+    for field_name in ("time_step_s", "monitor_period_s", "planner_period_s", "log_period_s"):
+        value = getattr(spec.simulation, field_name)
+        if value <= 0:
+            raise located(source, f"simulation.{field_name}", f"must be positive, got {value}")
+    if spec.simulation.monitor_period_s > 0.01 + 1e-12:
+        raise located(source, "simulation.monitor_period_s",
+                      "must be at most 0.01 s (the collision metric's resolution)")
+    if spec.output.replay_fps <= 0:
+        raise located(source, "output.replay_fps", f"must be positive, got {spec.output.replay_fps}")
 
 
 @dataclass
@@ -146,7 +241,8 @@ def resolve_target(world: PlanningWorld, resolver: GoalResolver, source: str, ke
 def build_planning_problem(scenario: LoadedScenario, parallelism: bool = True) -> PlanningProblem:
     """World + start/goal joints. The initial pose is solved from `home` (nearest branch)."""
     settings = dataclasses.replace(scenario.collision_settings(), parallelism=parallelism)
-    world = PlanningWorld(list(scenario.static_obstacles), settings=settings, urdf_path=scenario.robot_model)
+    world = PlanningWorld(list(scenario.static_obstacles), [m.placed for m in scenario.moving_obstacles],
+                          settings=settings, urdf_path=scenario.robot_model)
     ik = NewtonIk()
     resolver = GoalResolver(ik, world)
     home = ik.kinematics.description.configurations["home"]

@@ -27,6 +27,38 @@ class StaticObstacleSpec:
 
 
 @dataclass
+class HarmonicMotionSpec:
+    """The paper's motion: centre + axis * amplitude * sin(2 pi f t + phase), t from appearance."""
+
+    center: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.5])  # m, obstacle origin
+    axis: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])  # direction (normalised)
+    amplitude_m: float = 0.7
+    frequency_hz: float = 0.6
+    phase_rad: float = 0.0
+
+
+@dataclass
+class WaypointMotionSpec:
+    """Piecewise-linear motion through `points` reached at `times_s` (from appearance)."""
+
+    points: list[list[float]] = field(default_factory=list)  # [x, y, z] each
+    times_s: list[float] = field(default_factory=list)  # strictly increasing, starting at 0
+    loop: bool = True  # start over after the last point (jumping back to the first: make them equal)
+
+
+@dataclass
+class MovingObstacleSpec:
+    """An obstacle that moves on its own; exactly one of `harmonic` or `waypoints`."""
+
+    name: str = ""
+    shape: str = "cylinder"
+    size: list[float] = field(default_factory=lambda: [0.1, 1.0])
+    appear_time_s: float = 0.0  # absent (from the scene and from planning) before this time
+    harmonic: HarmonicMotionSpec | None = None
+    waypoints: WaypointMotionSpec | None = None
+
+
+@dataclass
 class PlannerSpec:
     name: str = "RRTConnect"
     time_limit_s: float = 10.0
@@ -40,11 +72,70 @@ class PlannerSpec:
 
 
 @dataclass
+class PlanningModeSpec:
+    """How the cycle-space planner plans and charges planning time.
+
+    mode 'paper': each leg is planned on a snapshot of the obstacles taken when the leg
+    starts and nothing is re-checked while it runs (the paper's Algorithm 3).
+    latency 'measured': a plan requested at sim time t takes effect at t + its measured
+    wall time (planning + trajectory generation); 'fixed': at t + fixed_latency_s, for
+    deterministic runs.
+    """
+
+    mode: str = "paper"
+    latency: str = "fixed"
+    fixed_latency_s: float = 0.05
+    retry_delay_s: float = 0.1  # after a failed leg, hold this long before planning again
+
+
+@dataclass
+class SimulationSpec:
+    time_step_s: float = 0.004  # MultibodyPlant discrete step
+    monitor_period_s: float = 0.01  # collision monitor rate
+    planner_period_s: float = 0.01  # how often the cycle planner looks for a finished leg
+    log_period_s: float = 0.02  # timeseries.csv sampling
+
+
+@dataclass
+class OutputSpec:
+    directory: str = ""  # default results/<scenario name>
+    replay: bool = True  # write replay.html (meshcat recording)
+    replay_fps: float = 20.0
+
+
+@dataclass
 class Scenario:
     name: str = ""
     description: str = ""
     robot_model: str = "models/r_mini.urdf"  # relative to the repository root
     initial: TargetSpec = field(default_factory=TargetSpec)
     goal: TargetSpec = field(default_factory=TargetSpec)
+    intermediate: list[TargetSpec] = field(default_factory=list)  # optional poses between initial and goal
     static_obstacles: list[StaticObstacleSpec] = field(default_factory=list)
+    moving_obstacles: list[MovingObstacleSpec] = field(default_factory=list)
     planner: PlannerSpec = field(default_factory=PlannerSpec)
+    planning: PlanningModeSpec = field(default_factory=PlanningModeSpec)
+    speed_scaling: float = 0.5  # fraction of the model's joint velocity (and acceleration) limits
+    duration_s: float = 300.0
+    stop_on_first_collision: bool = True
+    simulation: SimulationSpec = field(default_factory=SimulationSpec)
+    output: OutputSpec = field(default_factory=OutputSpec)
+
+
+@dataclass
+class ExperimentRow:
+    label: str = ""
+    scenario: str = ""  # path, relative to the experiment file
+
+
+@dataclass
+class ExperimentSpec:
+    """An experiment file: rows of scenarios, each run `iterations` times with seeds first_seed + k."""
+
+    name: str = ""
+    rows: list[ExperimentRow] = field(default_factory=list)
+    iterations: int = 5
+    first_seed: int = 1
+    workers: int = 2
+    duration_s: float = 0.0  # 0: each scenario's own duration
+    replay: bool = False  # replay.html per run (large for 5-minute runs)

@@ -1,0 +1,69 @@
+"""`rmini run SCENARIO`: simulate a scenario and write its results."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+from rmini_drake.errors import RminiUserError
+from rmini_drake.paths import REPO_ROOT
+from rmini_drake.scenario.loader import load_scenario
+
+
+def add_parser(subparsers):
+    parser = subparsers.add_parser("run", help="simulate a scenario (results, plots, replay.html)")
+    parser.add_argument("scenario", type=Path)
+    parser.add_argument("--duration", type=float, default=None, help="simulated seconds (overrides duration_s)")
+    parser.add_argument("--seed", type=int, default=None, help="planner seed (overrides planner.seed)")
+    parser.add_argument("--speed", type=float, default=None, help="speed scaling in (0, 1] (overrides speed_scaling)")
+    parser.add_argument("--output", type=Path, default=None, help="output folder (default results/<name>)")
+    parser.add_argument("--meshcat", action="store_true",
+                        help="serve the live scene in meshcat and run at real time (prints the URL)")
+    parser.add_argument("--no-replay", action="store_true", help="do not write replay.html")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(func=run)
+
+
+def apply_overrides(scenario, duration=None, seed=None, speed=None, replay=None):
+    spec = scenario.spec
+    if duration is not None:
+        if not (math.isfinite(duration) and duration > 0):
+            raise RminiUserError(f"--duration must be a positive number of seconds, got {duration}")
+        spec = dataclasses.replace(spec, duration_s=duration)
+    if seed is not None:
+        spec = dataclasses.replace(spec, planner=dataclasses.replace(spec.planner, seed=seed))
+    if speed is not None:
+        if not 0 < speed <= 1:
+            raise RminiUserError(f"--speed must be in (0, 1], got {speed}")
+        spec = dataclasses.replace(spec, speed_scaling=speed)
+    if replay is not None:
+        spec = dataclasses.replace(spec, output=dataclasses.replace(spec.output, replay=replay))
+    return dataclasses.replace(scenario, spec=spec)
+
+
+def output_folder(scenario, override: Path | None) -> Path:
+    if override is not None:
+        return override
+    if scenario.spec.output.directory:
+        return Path(scenario.spec.output.directory)
+    return REPO_ROOT / "results" / scenario.spec.name
+
+
+def run(args) -> int:
+    from rmini_drake.simulation.runner import simulate
+
+    scenario = apply_overrides(load_scenario(args.scenario), args.duration, args.seed, args.speed,
+                               False if args.no_replay else None)
+    meshcat = None
+    if args.meshcat:
+        from pydrake.geometry import Meshcat
+        meshcat = Meshcat()
+        print(f"meshcat: {meshcat.web_url()}")
+    output = output_folder(scenario, args.output)
+    summary = simulate(scenario, scenario.spec.planner.seed, output, meshcat=meshcat,
+                       progress=not args.no_progress, realtime_rate=1.0 if args.meshcat else 0.0)
+    print(summary.paragraph())
+    print(f"results: {output}/summary.json, timeseries.csv, joints.png"
+          + (f", replay.html (open {output}/replay.html in a browser)" if scenario.spec.output.replay else ""))
+    return 0

@@ -1,0 +1,1 @@
+"""The simulation diagram: moving obstacles, the cycle-space planner, the arm station, monitors."""

@@ -1,0 +1,106 @@
+"""CollisionMonitor: signed distance between the simulated arm and every obstacle, at a fixed rate.
+
+The simulated plant does not own the obstacles (a scripted proximity geometry would make
+it throw), so the distances are measured on a model that does: a PlanningWorld holding
+the arm, the static obstacles and the moving ones as free bodies. Each update sets that
+model to the arm's measured joints and the obstacles' true poses and asks SceneGraph for
+the signed distance of every (arm geometry, obstacle geometry) pair.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.geometry import Role
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from rmini_drake.planning.world import PlanningWorld
+from rmini_drake.simulation.moving_obstacle import unpack_state
+
+NO_CONTACT = -1.0
+
+
+class ObstacleDistances:
+    """Exact signed distances arm <-> each obstacle on a PlanningWorld's own context."""
+
+    def __init__(self, world: PlanningWorld):
+        self.world = world
+        self._root = world.diagram.CreateDefaultContext()
+        plant = world.plant
+        self._plant_context = plant.GetMyMutableContextFromRoot(self._root)
+        inspector = plant.get_geometry_query_input_port().Eval(self._plant_context).inspector()
+
+        def geometries(body):
+            frame = plant.GetBodyFrameIdOrThrow(body.index())
+            return inspector.GetGeometries(frame, Role.kProximity)
+
+        arm_geometries = [g for body_index in plant.GetBodyIndices(world.arm)
+                          for g in geometries(plant.get_body(body_index))]
+        self.names = list(world.obstacle_bodies)
+        self._pairs = [[(a, o) for a in arm_geometries for o in geometries(world.obstacle_bodies[name])]
+                       for name in self.names]
+
+    def distances(self, q_arm, obstacle_positions) -> np.ndarray:
+        """Signed distance (m) from the arm to each obstacle, in `self.names` order."""
+        self.world.plant.SetPositions(self._plant_context, self.world.full_configuration(q_arm, obstacle_positions))
+        query = self.world.plant.get_geometry_query_input_port().Eval(self._plant_context)
+        return np.array([min(query.ComputeSignedDistancePairClosestPoints(a, o).distance for a, o in pairs)
+                         for pairs in self._pairs])
+
+
+class CollisionMonitor(LeafSystem):
+    """Watches arm-obstacle clearance; records first contact and the minimum clearance.
+
+    Input ports:
+      position_measured: the simulated arm's joints (6).
+      <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
+    Output port:
+      clearance: [min over obstacles, then one per obstacle] (m), as of the last update;
+        an absent moving obstacle reports +inf.
+    Discrete state: [first_contact_time_s (-1 until contact), min_clearance_m,
+      contact_obstacle_index (-1), clearance..., ] updated every `period_s`.
+    """
+
+    def __init__(self, distances: ObstacleDistances, moving_names: list[str], period_s: float):
+        super().__init__()
+        self.set_name("collision_monitor")
+        self._distances = distances
+        self._n = len(distances.names)
+        self._moving_index = {name: distances.names.index(name) for name in moving_names}
+        self._measured = self.DeclareVectorInputPort("position_measured", 6)
+        self._obstacle_ports = [self.DeclareVectorInputPort(f"{name}.state", 7) for name in moving_names]
+        initial = np.concatenate([[NO_CONTACT, np.inf, -1.0], np.full(self._n, np.inf)])
+        self._state = self.DeclareDiscreteState(BasicVector(initial))
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+        self.DeclareVectorOutputPort("clearance", 1 + self._n, self._calc_clearance,
+                                     prerequisites_of_calc={self.xd_ticket()})
+
+    def _update(self, context, discrete_state):
+        previous = context.get_discrete_state(self._state).get_value()
+        positions, present = [], np.ones(self._n, dtype=bool)
+        for name, port in zip(self._moving_index, self._obstacle_ports):
+            is_present, position, _ = unpack_state(port.Eval(context))
+            positions.append(position if is_present else None)
+            present[self._moving_index[name]] = is_present
+        clearances = self._distances.distances(self._measured.Eval(context), positions or None)
+        clearances[~present] = np.inf
+        updated = previous.copy()
+        updated[3:] = clearances
+        nearest = float(np.min(clearances)) if self._n else np.inf
+        updated[1] = min(previous[1], nearest)
+        if previous[0] < 0 and nearest < 0:
+            updated[0] = context.get_time()
+            updated[2] = float(np.argmin(clearances))
+        discrete_state.get_mutable_vector(self._state).SetFromVector(updated)
+
+    def _calc_clearance(self, context, output):
+        values = context.get_discrete_state(self._state).get_value()[3:]
+        output.SetFromVector(np.concatenate([[np.min(values) if self._n else np.inf], values]))
+
+    def first_contact(self, context) -> tuple[float | None, str | None]:
+        values = context.get_discrete_state(self._state).get_value()
+        if values[0] < 0:
+            return None, None
+        return float(values[0]), self._distances.names[int(values[2])]
+
+    def min_clearance(self, context) -> float:
+        return float(context.get_discrete_state(self._state).get_value()[1])

@@ -1,0 +1,207 @@
+"""CycleSpacePlanner: the paper's Algorithm 3 as a Drake system, and the leg planner it uses.
+
+The arm repeats initial -> goal -> initial (through any intermediate poses). When a leg
+ends, the system takes a snapshot of the obstacles, plans the next leg with the planning
+issue's planner against it, times it (leg_trajectory) and commits the result. The plan
+takes effect only after its planning latency has passed in simulated time: the command
+holds the current position from the request time t until t + latency (measured wall time
+of planning + timing, or a fixed value), while the obstacles keep moving. A leg that
+cannot be planned holds position and is retried after `retry_delay_s`; the failure is
+recorded.
+
+What happens *during* a leg is the planning mode's business (`PlanningMode.during_leg`):
+the paper's mode re-checks nothing. A later mode can re-check the committed command
+against the obstacles' predicted motion and replace it (replan, slow down) from that
+hook, without touching the diagram.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from rmini_drake.planning.motion_planner import MotionPlanner
+from rmini_drake.simulation.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
+from rmini_drake.simulation.moving_obstacle import unpack_state
+
+
+@dataclass(frozen=True)
+class LegRecord:
+    index: int
+    target: int  # index into the cycle's targets
+    requested_at_s: float
+    effective_at_s: float
+    latency_s: float
+    planning_wall_s: float  # planning + time parameterisation, measured
+    solved: bool
+    reason: str
+    duration_s: float = 0.0
+    path_length_rad: float = 0.0
+    waypoints: int = 0
+    snapshot: tuple = ()  # obstacle positions used (None = absent)
+    snapshot_velocity: tuple = ()  # obstacle velocities at the snapshot (None = absent)
+    measured_deviation_rad: float = 0.0  # |q_measured - q_hold| at the request
+
+
+@dataclass(frozen=True)
+class CycleState:
+    command: JointCommandTrajectory
+    leg_end_s: float  # when the current leg (or the wait after a failure) ends
+    next_target: int
+    leg_active: bool
+    legs_completed: int = 0
+    legs_failed: int = 0
+    log: tuple = field(default_factory=tuple)
+
+    def __deepcopy__(self, memo):
+        # Drake copies abstract state on every update; a CycleState is never mutated (updates
+        # build a new one), so sharing it is safe and keeps each 10 ms tick cheap.
+        return self
+
+
+class LegPlanner:
+    """Plans and times one leg from a held position to a target, against an obstacle snapshot."""
+
+    def __init__(self, planner: MotionPlanner, plant, velocity_limit, acceleration_limit):
+        self.planner = planner
+        self.plant = plant
+        self.velocity_limit = np.asarray(velocity_limit, dtype=float)
+        self.acceleration_limit = np.asarray(acceleration_limit, dtype=float)
+
+    def plan(self, q_start, target, snapshot, t_effective: float):
+        result = self.planner.plan(q_start, target, snapshot)
+        if not result.solved:
+            return result, None
+        timing = time_leg(result.path, t_effective, self.plant, self.velocity_limit, self.acceleration_limit,
+                          self.planner.world, snapshot)
+        return result, timing
+
+
+class PaperMode:
+    """The paper's mode: snapshot at leg start, nothing re-checked while the leg runs."""
+
+    name = "paper"
+
+    def during_leg(self, t: float, state: CycleState, obstacle_states) -> CycleState | None:
+        return None
+
+
+class CycleSpacePlanner(LeafSystem):
+    """The cycle-space planner (Algorithm 3).
+
+    Input ports:
+      position_measured: measured joints (6), recorded at each leg request.
+      <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
+    Output ports:
+      command_trajectory: the committed JointCommandTrajectory (abstract).
+      cycle_status: [legs_completed, legs_failed, legs_started, leg_active] (4).
+    State: one abstract CycleState, updated every `period_s` (an unrestricted update).
+    """
+
+    def __init__(self, leg_planner: LegPlanner, targets: list, q_initial, obstacle_names: list[str],
+                 latency_model: str, fixed_latency_s: float, retry_delay_s: float, period_s: float,
+                 mode=None):
+        super().__init__()
+        self.set_name("cycle_space_planner")
+        self._leg_planner = leg_planner
+        self._targets = list(targets)
+        self._latency_model = latency_model
+        self._fixed_latency = fixed_latency_s
+        self._retry_delay = retry_delay_s
+        self._mode = mode or PaperMode()
+        self._measured = self.DeclareVectorInputPort("position_measured", 6)
+        self._obstacle_ports = [self.DeclareVectorInputPort(f"{name}.state", 7) for name in obstacle_names]
+        initial = CycleState(command=JointCommandTrajectory.hold(q_initial, 0.0), leg_end_s=0.0,
+                             next_target=1 % len(self._targets), leg_active=False)
+        self._state_index = self.DeclareAbstractState(AbstractValue.Make(initial))
+        self.DeclareAbstractOutputPort("command_trajectory",
+                                       lambda: AbstractValue.Make(JointCommandTrajectory.hold(q_initial, 0.0)),
+                                       self._calc_command)
+        self.DeclareVectorOutputPort("cycle_status", 4, self._calc_status)
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
+
+    def cycle_state(self, context) -> CycleState:
+        return context.get_abstract_state(self._state_index).get_value()
+
+    def _calc_command(self, context, output):
+        output.set_value(self.cycle_state(context).command)
+
+    def _calc_status(self, context, output):
+        s = self.cycle_state(context)
+        output.SetFromVector([s.legs_completed, s.legs_failed, len(s.log), 1.0 if s.leg_active else 0.0])
+
+    def _snapshot(self, context) -> tuple[list, list]:
+        positions, velocities = [], []
+        for port in self._obstacle_ports:
+            present, position, velocity = unpack_state(port.Eval(context))
+            positions.append(position.copy() if present else None)
+            velocities.append(velocity.copy() if present else None)
+        return positions, velocities
+
+    def _update(self, context, state):
+        t = context.get_time()
+        current = self.cycle_state(context)
+        if t + 1e-9 < current.leg_end_s:
+            replaced = self._mode.during_leg(t, current, [p.Eval(context) for p in self._obstacle_ports])
+            if replaced is not None:
+                state.get_mutable_abstract_state(self._state_index).set_value(replaced)
+            return
+        if current.leg_active:  # the leg ran to its end
+            current = dataclasses.replace(current, leg_active=False, legs_completed=current.legs_completed + 1,
+                                          next_target=(current.next_target + 1) % len(self._targets))
+        state.get_mutable_abstract_state(self._state_index).set_value(self._start_leg(context, t, current))
+
+    def _start_leg(self, context, t: float, current: CycleState) -> CycleState:
+        q_hold = current.command.final_position
+        snapshot, velocities = self._snapshot(context)
+        deviation = float(np.max(np.abs(self._measured.Eval(context) - q_hold)))
+        target = self._targets[current.next_target]
+        began = time.perf_counter()
+        # The leg is timed from t + latency; with a measured latency that is only known
+        # afterwards, so it is timed from t and shifted.
+        guess = self._fixed_latency if self._latency_model == "fixed" else 0.0
+        result, timing = self._leg_planner.plan(q_hold, target, snapshot, t + guess)
+        wall = time.perf_counter() - began
+        latency = self._fixed_latency if self._latency_model == "fixed" else wall
+        shift = latency - guess
+        record = LegRecord(index=len(current.log), target=current.next_target, requested_at_s=t,
+                           effective_at_s=t + latency, latency_s=latency, planning_wall_s=wall,
+                           solved=timing is not None, reason=result.reason,
+                           snapshot=tuple(None if p is None else tuple(p) for p in snapshot),
+                           snapshot_velocity=tuple(None if v is None else tuple(v) for v in velocities),
+                           measured_deviation_rad=deviation)
+        hold = TimedSegment(t, t + latency, None, q_hold)
+        if timing is None:
+            retry = t + max(latency, self._retry_delay)
+            return dataclasses.replace(current, command=JointCommandTrajectory([dataclasses.replace(hold, t1=retry)]),
+                                       leg_end_s=retry, leg_active=False, legs_failed=current.legs_failed + 1,
+                                       log=current.log + (record,))
+        segments = [hold] + [dataclasses.replace(s, t0=s.t0 + shift, t1=s.t1 + shift) for s in timing.trajectory]
+        record = dataclasses.replace(record, duration_s=timing.duration_s, path_length_rad=result.path_length_rad,
+                                     waypoints=result.waypoints)
+        return dataclasses.replace(current, command=JointCommandTrajectory(segments),
+                                   leg_end_s=t + latency + timing.duration_s, leg_active=True,
+                                   log=current.log + (record,))
+
+
+class CommandFollower(LeafSystem):
+    """Evaluates the committed command trajectory at the current time.
+
+    Input port:  command_trajectory (abstract JointCommandTrajectory)
+    Output port: position_command (6)
+    """
+
+    def __init__(self):
+        super().__init__()
+        self.set_name("command_follower")
+        self._trajectory = self.DeclareAbstractInputPort(
+            "command_trajectory", AbstractValue.Make(JointCommandTrajectory.hold(np.zeros(6), 0.0)))
+        self.DeclareVectorOutputPort("position_command", 6, self._calc)
+
+    def _calc(self, context, output):
+        output.SetFromVector(self._trajectory.Eval(context).value(context.get_time()))

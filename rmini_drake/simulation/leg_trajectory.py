@@ -1,0 +1,137 @@
+"""From a leg's sparse joint waypoints to a timed joint trajectory the arm can follow.
+
+The waypoints are joined by a shape-preserving cubic spline (no overshoot between
+waypoints, zero velocity at both ends, so consecutive legs join without jumps) and
+time-parameterised with Drake's Toppra under the model's joint velocity and acceleration
+limits times the speed scaling. The spline leaves the certified straight segments, so it
+is checked again against the same obstacle snapshot (consecutive samples no more than
+0.02 rad apart, each chord certified); if it fails, the leg falls back to the straight
+segments, each time-parameterised from rest to rest (slower, but exactly the verified path).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.multibody.optimization import CalcGridPointsOptions, Toppra
+from pydrake.trajectories import PathParameterizedTrajectory, PiecewisePolynomial
+
+from rmini_drake.planning.world import PlanningWorld
+
+SPLINE_CHECK_STEP_RAD = 0.02
+
+
+@dataclass
+class TimedSegment:
+    t0: float
+    t1: float
+    trajectory: object | None  # a Drake trajectory over [0, t1 - t0], or None: hold `q_hold`
+    q_hold: np.ndarray
+
+
+class JointCommandTrajectory:
+    """Piecewise in time: holds and Toppra-timed legs; holds its last value forever after.
+
+    value(t) and velocity(t) clamp to the covered interval, so a follower can evaluate it
+    at any time.
+    """
+
+    def __init__(self, segments: list[TimedSegment]):
+        assert segments, "a command trajectory needs at least one segment"
+        self.segments = segments
+
+    def __deepcopy__(self, memo):
+        return self  # immutable once built; Drake copies abstract values freely
+
+    @classmethod
+    def hold(cls, q, t0: float) -> JointCommandTrajectory:
+        q = np.asarray(q, dtype=float).copy()
+        return cls([TimedSegment(t0, t0, None, q)])
+
+    @property
+    def start_time(self) -> float:
+        return self.segments[0].t0
+
+    @property
+    def end_time(self) -> float:
+        return self.segments[-1].t1
+
+    @property
+    def final_position(self) -> np.ndarray:
+        last = self.segments[-1]
+        if last.trajectory is None:
+            return last.q_hold
+        return last.trajectory.value(last.t1 - last.t0).ravel()
+
+    def _segment(self, t: float) -> TimedSegment:
+        for segment in self.segments:
+            if t < segment.t1:
+                return segment
+        return self.segments[-1]
+
+    def value(self, t: float) -> np.ndarray:
+        segment = self._segment(t)
+        if segment.trajectory is None:
+            return segment.q_hold
+        tau = min(max(t - segment.t0, 0.0), segment.t1 - segment.t0)
+        return segment.trajectory.value(tau).ravel()
+
+    def velocity(self, t: float) -> np.ndarray:
+        segment = self._segment(t)
+        if segment.trajectory is None or not (segment.t0 <= t < segment.t1):
+            return np.zeros(len(segment.q_hold))
+        return segment.trajectory.EvalDerivative(t - segment.t0, 1).ravel()
+
+
+def _toppra(path, plant, velocity_limit, acceleration_limit):
+    options = CalcGridPointsOptions()
+    options.min_points = 40
+    toppra = Toppra(path, plant, Toppra.CalcGridPoints(path, options))
+    toppra.AddJointVelocityLimit(-velocity_limit, velocity_limit)
+    toppra.AddJointAccelerationLimit(-acceleration_limit, acceleration_limit)
+    s = toppra.SolvePathParameterization()
+    if s is None:
+        return None
+    return PathParameterizedTrajectory(path, s)
+
+
+def _spline(waypoints: np.ndarray):
+    lengths = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
+    breaks = np.concatenate([[0.0], np.cumsum(np.maximum(lengths, 1e-9))])
+    return PiecewisePolynomial.CubicShapePreserving(breaks, waypoints.T, True)
+
+
+def _spline_is_free(world: PlanningWorld, path, obstacles) -> bool:
+    end = path.end_time()
+    samples = max(2, int(np.ceil(end / SPLINE_CHECK_STEP_RAD)) + 1)
+    qs = [path.value(s).ravel() for s in np.linspace(0.0, end, samples)]
+    return all(world.edge_free(a, b, obstacles, obstacles) for a, b in zip(qs[:-1], qs[1:]))
+
+
+@dataclass
+class LegTiming:
+    trajectory: list[TimedSegment]
+    duration_s: float
+    splined: bool
+
+
+def time_leg(waypoints: np.ndarray, t0: float, plant, velocity_limit: np.ndarray,
+             acceleration_limit: np.ndarray, world: PlanningWorld, obstacles=None) -> LegTiming:
+    """Timed segments for a leg starting (at rest) at time t0."""
+    waypoints = np.asarray(waypoints, dtype=float)
+    if len(waypoints) < 2 or np.allclose(waypoints[0], waypoints[-1]) and len(waypoints) == 2:
+        return LegTiming([TimedSegment(t0, t0, None, waypoints[-1])], 0.0, False)
+    path = _spline(waypoints)
+    if len(waypoints) == 2 or _spline_is_free(world, path, obstacles):
+        timed = _toppra(path, plant, velocity_limit, acceleration_limit)
+        if timed is not None:
+            return LegTiming([TimedSegment(t0, t0 + timed.end_time(), timed, waypoints[-1])], timed.end_time(), True)
+    segments, t = [], t0
+    for a, b in zip(waypoints[:-1], waypoints[1:]):
+        timed = _toppra(_spline(np.array([a, b])), plant, velocity_limit, acceleration_limit)
+        if timed is None:
+            raise RuntimeError("Toppra found no time parameterisation of a straight segment")
+        segments.append(TimedSegment(t, t + timed.end_time(), timed, b))
+        t += timed.end_time()
+    return LegTiming(segments, t - t0, False)

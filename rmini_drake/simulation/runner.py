@@ -1,0 +1,175 @@
+"""Running a scenario: simulate, then write summary.json, timeseries.csv, joints.png, replay.html.
+
+Results are written into a temporary folder beside the output folder and moved into
+place only when every file is complete, so an interrupted run never leaves a folder that
+looks finished.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.geometry import Meshcat
+from pydrake.systems.analysis import Simulator, SimulatorStatus
+from pydrake.systems.framework import EventStatus
+from tqdm import tqdm
+
+from rmini_drake.planning.motion_planner import seed_ompl
+from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
+from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
+from rmini_drake.simulation.run_outputs import write_joint_plot, write_timeseries
+
+CHUNK_S = 0.1  # simulate in chunks: progress bar updates and the stop-on-collision check
+
+
+@dataclass
+class RunSummary:
+    scenario: str
+    seed: int
+    mode: str
+    speed_scaling: float
+    planner: str
+    latency_model: str
+    duration_requested_s: float
+    duration_run_s: float
+    collided: bool
+    time_to_first_collision_s: float | None
+    first_collision_with: str | None
+    min_clearance_m: float
+    legs_completed: int
+    legs_failed: int
+    planning_time_median_s: float | None
+    planning_time_p95_s: float | None
+    wall_time_s: float
+    real_time_factor: float
+    wall_time_breakdown_s: dict
+
+    def paragraph(self) -> str:
+        outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s"
+                   if self.collided else f"did not collide in {self.duration_run_s:.0f} s")
+        return (f"{self.scenario} (seed {self.seed}, {self.mode} mode, {self.planner}, speed {self.speed_scaling:g}): "
+                f"the arm {outcome}; minimum clearance {self.min_clearance_m:.3f} m; {self.legs_completed} legs "
+                f"completed, {self.legs_failed} failed; planning median "
+                f"{_fmt_ms(self.planning_time_median_s)}, p95 {_fmt_ms(self.planning_time_p95_s)}. "
+                f"Simulated {self.duration_run_s:.1f} s in {self.wall_time_s:.1f} s of wall time "
+                f"({self.real_time_factor:.1f}x real time).")
+
+
+def _fmt_ms(value):
+    return "-" if value is None else f"{1e3 * value:.1f} ms"
+
+
+def _initialize(sim: SimulationDiagram, simulator: Simulator, q0) -> None:
+    context = simulator.get_mutable_context()
+    handles = sim.station_handles
+    plant_context = handles.plant.GetMyMutableContextFromRoot(context)
+    handles.plant.SetPositions(plant_context, handles.arm, q0)
+    interpolator = handles.diagram.GetSubsystemByName("desired_state_from_position")
+    interpolator.set_initial_position(interpolator.GetMyMutableContextFromRoot(context), q0)
+
+
+def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat | None = None,
+             progress: bool = True, realtime_rate: float = 0.0) -> RunSummary:
+    """Runs the scenario and writes its results into `output` (replaced atomically)."""
+    spec = scenario.spec
+    seed_ompl(seed)
+    began = time.perf_counter()
+    problem = build_planning_problem(scenario)
+    if meshcat is None and spec.output.replay:
+        meshcat = Meshcat()
+    sim = build_simulation(scenario, problem, meshcat)
+    setup_s = time.perf_counter() - began
+    simulator = Simulator(sim.diagram)
+    simulator.set_target_realtime_rate(realtime_rate)
+    _initialize(sim, simulator, problem.start_q)
+    if sim.visualizer is not None:
+        # Positional: the keyword was renamed between drake 1.51 and 1.58.
+        sim.visualizer.StartRecording(realtime_rate > 0)
+    simulator.Initialize()
+    context = simulator.get_context()
+    monitor_context = sim.monitor.GetMyContextFromRoot(context)
+    if spec.stop_on_first_collision:
+        # Stop at the step that records the first contact (the paper's metric), not a chunk later.
+        def stop_on_contact(root_context):
+            if sim.monitor.first_contact(sim.monitor.GetMyContextFromRoot(root_context))[0] is not None:
+                return EventStatus.ReachedTermination(sim.monitor, "first contact")
+            return EventStatus.Succeeded()
+        simulator.set_monitor(stop_on_contact)
+    sim_began = time.perf_counter()
+    end = spec.duration_s
+    bar = tqdm(total=round(end, 3), desc=spec.name, unit="sim s", disable=not progress, leave=False,
+               bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s [{elapsed}<{remaining}]")
+    t = 0.0
+    while t < end - 1e-9:
+        t = min(end, t + CHUNK_S)
+        status = simulator.AdvanceTo(t)
+        bar.update(CHUNK_S if t < end else end - bar.n)
+        if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
+            break
+    bar.close()
+    simulate_s = time.perf_counter() - sim_began
+    planner_state = sim.planner.cycle_state(sim.planner.GetMyContextFromRoot(context))
+    contact_time, contact_with = sim.monitor.first_contact(monitor_context)
+    run_s = contact_time if (spec.stop_on_first_collision and contact_time is not None) else context.get_time()
+    planning_walls = [leg.planning_wall_s for leg in planner_state.log]
+    summary = RunSummary(
+        scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
+        planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=end,
+        duration_run_s=float(run_s), collided=contact_time is not None, time_to_first_collision_s=contact_time,
+        first_collision_with=contact_with, min_clearance_m=sim.monitor.min_clearance(monitor_context),
+        legs_completed=planner_state.legs_completed, legs_failed=planner_state.legs_failed,
+        planning_time_median_s=float(np.median(planning_walls)) if planning_walls else None,
+        planning_time_p95_s=float(np.percentile(planning_walls, 95)) if planning_walls else None,
+        wall_time_s=0.0, real_time_factor=0.0,
+        wall_time_breakdown_s={"setup": setup_s, "simulate": simulate_s,
+                               "of_which_planning": float(sum(planning_walls))})
+    _write_outputs(sim, context, summary, planner_state, output, run_s, began)
+    return summary
+
+
+def _write_outputs(sim: SimulationDiagram, context, summary: RunSummary, planner_state, output: Path,
+                   run_s: float, began: float) -> None:
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{output.name}.partial-", dir=output.parent))
+    try:
+        write_began = time.perf_counter()
+        write_timeseries(sim, context, staging / "timeseries.csv", run_s)
+        write_joint_plot(sim, context, staging / "joints.png", run_s, summary)
+        if sim.visualizer is not None:
+            sim.visualizer.PublishRecording()
+            (staging / "replay.html").write_text(sim.meshcat.StaticHtml())
+        legs = [dataclasses.asdict(leg) for leg in planner_state.log]
+        (staging / "legs.json").write_text(json.dumps(legs, indent=1, default=_json_default) + "\n")
+        summary.wall_time_breakdown_s["write_outputs"] = time.perf_counter() - write_began
+        summary.wall_time_s = time.perf_counter() - began
+        summary.real_time_factor = summary.duration_run_s / max(summary.wall_time_s, 1e-9)
+        (staging / "summary.json").write_text(json.dumps(dataclasses.asdict(summary), indent=2,
+                                                         default=_json_default) + "\n")
+        if output.exists():
+            retired = Path(tempfile.mkdtemp(prefix=f".{output.name}.old-", dir=output.parent))
+            output.rename(retired / output.name)
+            staging.rename(output)
+            shutil.rmtree(retired, ignore_errors=True)
+        else:
+            staging.rename(output)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+
+
+def _json_default(value):
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    raise TypeError(f"not JSON serialisable: {type(value)}")
