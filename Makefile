@@ -27,7 +27,7 @@ $(PEER_STAMP):
 peer-env: $(PEER_STAMP)
 
 demo: $(STAMP)
-	$(BIN)/rmini model check
+	$(BIN)/rmini run scenarios/seed_dynamic_50.yaml
 
 test: $(STAMP) $(PEER_STAMP)
 	$(BIN)/ruff check rmini_drake tests

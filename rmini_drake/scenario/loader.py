@@ -250,4 +250,19 @@ def build_planning_problem(scenario: LoadedScenario, parallelism: bool = True) -
     start_q = resolve_target(world, resolver, scenario.source, "initial", spec.initial, home)
     goal_q = resolve_target(world, resolver, scenario.source, "goal", spec.goal, start_q)
     goal = spec.goal.pose if spec.goal.pose else spec.goal.joints
+    _check_moving_obstacles_start_clear(scenario, world, start_q)
     return PlanningProblem(scenario, world, ik, start_q, goal, goal_q)
+
+
+def _check_moving_obstacles_start_clear(scenario: LoadedScenario, world: PlanningWorld, start_q) -> None:
+    """A moving obstacle must not appear inside the arm (at its initial configuration)."""
+    count = len(scenario.moving_obstacles)
+    for i, obstacle in enumerate(scenario.moving_obstacles):
+        sample = obstacle.motion.sample(obstacle.appear_time_s)
+        positions = [None] * count
+        positions[i] = sample.position
+        touching = [pair for pair in world.colliding_pairs(start_q, positions) if any(obstacle.name in g for g in pair)]
+        if touching:
+            raise located(scenario.source, f"moving_obstacles[{i}]",
+                          f"'{obstacle.name}' appears inside the arm at t = {obstacle.appear_time_s} s "
+                          f"(position {np.round(sample.position, 3).tolist()}, touching {touching[0][0]})")

@@ -1,0 +1,37 @@
+import csv
+
+from helpers import REPO, run_rmini
+
+
+def test_experiment_writes_table5_in_the_papers_layout(tmp_path):
+    experiment = tmp_path / "tiny.yaml"
+    experiment.write_text(f"""name: tiny
+rows:
+  - label: simulation 0.5v
+    scenario: {REPO / 'scenarios' / 'seed_dynamic_50.yaml'}
+  - label: simulation 0.1v
+    scenario: {REPO / 'scenarios' / 'seed_dynamic_10.yaml'}
+iterations: 2
+duration_s: 7.0
+workers: 2
+""")
+    out = tmp_path / "out"
+    result = run_rmini("experiment", experiment, "--output", out)
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.reader((out / "table5.csv").open()))
+    assert rows[0] == ["condition", "iteration_1", "iteration_2"]
+    assert [r[0] for r in rows[1:]] == ["simulation 0.5v", "simulation 0.1v"]
+    for row in rows[1:]:
+        for cell in row[1:]:
+            assert cell == "NC" or 0 < float(cell) <= 7.0
+    table = (out / "table5.md").read_text()
+    assert "The paper's Table 5" in table and "18 of 20" in table and "runs that collided" in table
+    assert "Why each collision happened" in table
+    assert len(list((out / "runs").iterdir())) == 4
+
+
+def test_experiment_with_a_bad_scenario_fails_before_running(tmp_path):
+    experiment = tmp_path / "bad.yaml"
+    experiment.write_text("name: bad\nrows:\n  - label: x\n    scenario: missing.yaml\n")
+    result = run_rmini("experiment", experiment, "--output", tmp_path / "out")
+    assert result.returncode == 2 and "missing.yaml" in result.stderr and "file not found" in result.stderr

@@ -1,0 +1,33 @@
+import math
+
+import numpy as np
+
+from rmini_drake.simulation.obstacle_motion import HarmonicMotion, WaypointMotion
+
+
+def test_harmonic_motion_is_the_papers_oscillation_between_0_3_and_1_7_m():
+    motion = HarmonicMotion([1.0, 0, 0.5], [1, 0, 0], 0.7, 0.6, 0.0, appear_time_s=5.0)
+    xs = [motion.sample(t).position[0] for t in np.linspace(5.0, 5.0 + 1 / 0.6, 400)]
+    assert min(xs) == np.float64(min(xs)) and abs(min(xs) - 0.3) < 1e-3 and abs(max(xs) - 1.7) < 1e-3
+    # Period 1/0.6 s: the same place one period later.
+    assert np.allclose(motion.sample(6.0).position, motion.sample(6.0 + 1 / 0.6).position)
+    # Velocity is the derivative of position.
+    h = 1e-6
+    numeric = (motion.sample(7.0 + h).position - motion.sample(7.0 - h).position) / (2 * h)
+    assert np.allclose(motion.sample(7.0).velocity, numeric, atol=1e-5)
+    assert motion.max_speed() == 0.7 * 2 * math.pi * 0.6
+
+
+def test_obstacle_is_absent_before_it_appears():
+    motion = HarmonicMotion([1.0, 0, 0.5], [1, 0, 0], 0.7, 0.6, 0.0, appear_time_s=5.0)
+    assert not motion.sample(4.99).present and motion.sample(5.0).present
+
+
+def test_waypoint_motion_interpolates_and_loops():
+    motion = WaypointMotion([[0, 0, 0], [1, 0, 0], [1, 1, 0]], [0, 1, 3], loop=True, appear_time_s=1.0)
+    assert np.allclose(motion.sample(1.5).position, [0.5, 0, 0])
+    assert np.allclose(motion.sample(3.0).position, [1, 0.5, 0])
+    assert np.allclose(motion.sample(3.0).velocity, [0, 0.5, 0])
+    assert np.allclose(motion.sample(1.5 + 3).position, motion.sample(1.5).position)  # looped
+    stopping = WaypointMotion([[0, 0, 0], [1, 0, 0]], [0, 1], loop=False, appear_time_s=0.0)
+    assert np.allclose(stopping.sample(5).position, [1, 0, 0]) and np.allclose(stopping.sample(5).velocity, 0)

@@ -1,0 +1,64 @@
+"""The LeafSystems on their own, in small diagrams."""
+
+import numpy as np
+import pytest
+from pydrake.geometry import SceneGraph
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from rmini_drake.planning.world import PlacedObstacle, PlanningWorld, CollisionSettings
+from rmini_drake.shapes import ShapeSpec
+from rmini_drake.simulation.collision_monitor import CollisionMonitor, ObstacleDistances
+from rmini_drake.simulation.moving_obstacle import MovingObstacle
+from rmini_drake.simulation.obstacle_motion import HarmonicMotion
+
+HOME = np.array([0, np.pi / 2, np.pi, 0, np.pi, 0])  # wrist at about (0.39, 0, 0.49)
+
+
+def test_moving_obstacle_reports_its_state_and_parks_while_absent():
+    from pydrake.geometry import GeometryFrame
+    scene_graph = SceneGraph()
+    source = scene_graph.RegisterSource("test")
+    frame = scene_graph.RegisterFrame(source, GeometryFrame("cylinder"))
+    motion = HarmonicMotion([1.0, 0, 0.5], [1, 0, 0], 0.7, 0.6, 0.0, appear_time_s=5.0)
+    system = MovingObstacle("cylinder", motion, frame)
+    context = system.CreateDefaultContext()
+    context.SetTime(4.0)
+    state = system.GetOutputPort("state").Eval(context)
+    assert state[6] == 0.0
+    assert system.GetOutputPort("geometry_pose").Eval(context).value(frame).translation()[2] < -50
+    context.SetTime(5.0 + 0.25 / 0.6)  # a quarter period: at x = 1.7
+    state = system.GetOutputPort("state").Eval(context)
+    assert state[6] == 1.0 and state[0] == pytest.approx(1.7) and abs(state[3]) < 1e-9
+
+
+def _monitor_diagram(obstacle_x):
+    cylinder = PlacedObstacle("cylinder", ShapeSpec("cylinder", (0.1, 1.0)))
+    world = PlanningWorld(moving_obstacles=[cylinder], settings=CollisionSettings(margin=1e-3, parallelism=False))
+    builder = DiagramBuilder()
+    q = builder.AddSystem(ConstantVectorSource(HOME))
+    obstacle = builder.AddSystem(ConstantVectorSource([obstacle_x, 0, 0.5, 0, 0, 0, 1.0]))
+    monitor = builder.AddSystem(CollisionMonitor(ObstacleDistances(world), ["cylinder"], 0.01))
+    builder.Connect(q.get_output_port(), monitor.GetInputPort("position_measured"))
+    builder.Connect(obstacle.get_output_port(), monitor.GetInputPort("cylinder.state"))
+    return builder.Build(), monitor
+
+
+def test_collision_monitor_measures_clearance_and_first_contact():
+    diagram, monitor = _monitor_diagram(1.2)
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(0.05)
+    context = monitor.GetMyContextFromRoot(simulator.get_context())
+    clearance = monitor.GetOutputPort("clearance").Eval(context)
+    # Cylinder surface at x = 1.1; the tool flange ends near x = 0.46: about 0.6 m apart.
+    assert 0.5 < clearance[0] < 0.7 and clearance[0] == clearance[1]
+    assert monitor.first_contact(context) == (None, None)
+
+    diagram, monitor = _monitor_diagram(0.35)
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(0.05)
+    context = monitor.GetMyContextFromRoot(simulator.get_context())
+    t, name = monitor.first_contact(context)
+    assert name == "cylinder" and t == pytest.approx(0.0)
+    assert monitor.min_clearance(context) < 0
