@@ -7,10 +7,10 @@ import logging
 import os
 import sys
 
-from rmini_drake.commands import bench, bench_ik, diagram, experiment, model, run
+from rmini_drake.commands import bench, bench_ik, bench_sim, diagram, experiment, model, run
 from rmini_drake.errors import RminiUserError
 
-COMMANDS = [model, run, experiment, bench, bench_ik, diagram]
+COMMANDS = [model, run, experiment, bench, bench_ik, bench_sim, diagram]
 
 
 def build_parser() -> argparse.ArgumentParser:

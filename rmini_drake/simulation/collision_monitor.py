@@ -10,7 +10,7 @@ the signed distance of every (arm geometry, obstacle geometry) pair.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.geometry import Role
+from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, Role
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from rmini_drake.planning.world import PlanningWorld
@@ -20,10 +20,17 @@ NO_CONTACT = -1.0
 
 
 class ObstacleDistances:
-    """Exact signed distances arm <-> each obstacle on a PlanningWorld's own context."""
+    """Signed distances arm <-> each obstacle on a PlanningWorld's own context.
 
-    def __init__(self, world: PlanningWorld):
+    Only arm-obstacle pairs are candidates (arm-arm, floor and obstacle-obstacle pairs are
+    filtered out in this context), and SceneGraph computes them in one call with a cut-off:
+    distances below `cutoff_m` are exact; an obstacle farther than that from every link
+    reports the cut-off itself (a lower bound), which keeps each 10 ms update cheap.
+    """
+
+    def __init__(self, world: PlanningWorld, cutoff_m: float = 0.5):
         self.world = world
+        self.cutoff_m = cutoff_m
         self._root = world.diagram.CreateDefaultContext()
         plant = world.plant
         self._plant_context = plant.GetMyMutableContextFromRoot(self._root)
@@ -31,20 +38,28 @@ class ObstacleDistances:
 
         def geometries(body):
             frame = plant.GetBodyFrameIdOrThrow(body.index())
-            return inspector.GetGeometries(frame, Role.kProximity)
+            return list(inspector.GetGeometries(frame, Role.kProximity))
 
-        arm_geometries = [g for body_index in plant.GetBodyIndices(world.arm)
-                          for g in geometries(plant.get_body(body_index))]
+        arm = [g for index in plant.GetBodyIndices(world.arm) for g in geometries(plant.get_body(index))]
         self.names = list(world.obstacle_bodies)
-        self._pairs = [[(a, o) for a in arm_geometries for o in geometries(world.obstacle_bodies[name])]
-                       for name in self.names]
+        self._owner = {g: k for k, name in enumerate(self.names) for g in geometries(world.obstacle_bodies[name])}
+        everything_else = [g for g in inspector.GetAllGeometryIds(Role.kProximity) if g not in set(arm) | set(self._owner)]
+        scene_graph = world.diagram.scene_graph()
+        filters = scene_graph.collision_filter_manager(scene_graph.GetMyMutableContextFromRoot(self._root))
+        filters.Apply(CollisionFilterDeclaration().ExcludeWithin(GeometrySet(arm)))
+        filters.Apply(CollisionFilterDeclaration().ExcludeWithin(GeometrySet(list(self._owner) + everything_else)))
+        filters.Apply(CollisionFilterDeclaration().ExcludeBetween(GeometrySet(arm), GeometrySet(everything_else)))
 
     def distances(self, q_arm, obstacle_positions) -> np.ndarray:
-        """Signed distance (m) from the arm to each obstacle, in `self.names` order."""
+        """Signed distance (m) from the arm to each obstacle in `self.names` order, capped at the cut-off."""
         self.world.plant.SetPositions(self._plant_context, self.world.full_configuration(q_arm, obstacle_positions))
         query = self.world.plant.get_geometry_query_input_port().Eval(self._plant_context)
-        return np.array([min(query.ComputeSignedDistancePairClosestPoints(a, o).distance for a, o in pairs)
-                         for pairs in self._pairs])
+        result = np.full(len(self.names), self.cutoff_m)
+        for pair in query.ComputeSignedDistancePairwiseClosestPoints(self.cutoff_m):
+            k = self._owner.get(pair.id_A, self._owner.get(pair.id_B))
+            if k is not None and pair.distance < result[k]:
+                result[k] = pair.distance
+        return result
 
 
 class CollisionMonitor(LeafSystem):

@@ -46,14 +46,19 @@ def _monitor_diagram(obstacle_x):
 
 
 def test_collision_monitor_measures_clearance_and_first_contact():
-    diagram, monitor = _monitor_diagram(1.2)
+    diagram, monitor = _monitor_diagram(0.9)
     simulator = Simulator(diagram)
     simulator.AdvanceTo(0.05)
     context = monitor.GetMyContextFromRoot(simulator.get_context())
     clearance = monitor.GetOutputPort("clearance").Eval(context)
-    # Cylinder surface at x = 1.1; the tool flange ends near x = 0.46: about 0.6 m apart.
-    assert 0.5 < clearance[0] < 0.7 and clearance[0] == clearance[1]
+    # Cylinder surface at x = 0.8; the tool flange ends near x = 0.46 and 0.49 m high.
+    assert 0.25 < clearance[0] < 0.4 and clearance[0] == clearance[1]
     assert monitor.first_contact(context) == (None, None)
+
+    diagram, monitor = _monitor_diagram(1.6)  # farther than the cut-off: reports the cut-off
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(0.05)
+    assert monitor.GetOutputPort("clearance").Eval(monitor.GetMyContextFromRoot(simulator.get_context()))[0] == 0.5
 
     diagram, monitor = _monitor_diagram(0.35)
     simulator = Simulator(diagram)
