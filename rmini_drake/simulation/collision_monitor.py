@@ -43,7 +43,8 @@ class ObstacleDistances:
         arm = [g for index in plant.GetBodyIndices(world.arm) for g in geometries(plant.get_body(index))]
         self.names = list(world.obstacle_bodies)
         self._owner = {g: k for k, name in enumerate(self.names) for g in geometries(world.obstacle_bodies[name])}
-        everything_else = [g for g in inspector.GetAllGeometryIds(Role.kProximity) if g not in set(arm) | set(self._owner)]
+        named = set(arm) | set(self._owner)
+        everything_else = [g for g in inspector.GetAllGeometryIds(Role.kProximity) if g not in named]
         scene_graph = world.diagram.scene_graph()
         filters = scene_graph.collision_filter_manager(scene_graph.GetMyMutableContextFromRoot(self._root))
         filters.Apply(CollisionFilterDeclaration().ExcludeWithin(GeometrySet(arm)))
