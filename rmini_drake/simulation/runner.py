@@ -54,8 +54,10 @@ class RunSummary:
     def paragraph(self) -> str:
         outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s"
                    if self.collided else f"did not collide in {self.duration_run_s:.0f} s")
+        clearance = (f"minimum clearance {self.min_clearance_m:.3f} m" if np.isfinite(self.min_clearance_m)
+                     else "no obstacle was present")
         return (f"{self.scenario} (seed {self.seed}, {self.mode} mode, {self.planner}, speed {self.speed_scaling:g}): "
-                f"the arm {outcome}; minimum clearance {self.min_clearance_m:.3f} m; {self.legs_completed} legs "
+                f"the arm {outcome}; {clearance}; {self.legs_completed} legs "
                 f"completed, {self.legs_failed} failed; planning median "
                 f"{_fmt_ms(self.planning_time_median_s)}, p95 {_fmt_ms(self.planning_time_p95_s)}. "
                 f"Simulated {self.duration_run_s:.1f} s in {self.wall_time_s:.1f} s of wall time "
@@ -151,8 +153,8 @@ def _write_outputs(sim: SimulationDiagram, context, summary: RunSummary, planner
         summary.wall_time_breakdown_s["write_outputs"] = time.perf_counter() - write_began
         summary.wall_time_s = time.perf_counter() - began
         summary.real_time_factor = summary.duration_run_s / max(summary.wall_time_s, 1e-9)
-        (staging / "summary.json").write_text(json.dumps(dataclasses.asdict(summary), indent=2,
-                                                         default=_json_default) + "\n")
+        (staging / "summary.json").write_text(json.dumps(_finite_or_none(dataclasses.asdict(summary)), indent=2,
+                                                         default=_json_default, allow_nan=False) + "\n")
         if output.exists():
             retired = Path(tempfile.mkdtemp(prefix=f".{output.name}.old-", dir=output.parent))
             output.rename(retired / output.name)
@@ -163,6 +165,15 @@ def _write_outputs(sim: SimulationDiagram, context, summary: RunSummary, planner
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
+
+
+def _finite_or_none(value):
+    """JSON has no infinity: an unmeasured clearance (no obstacle ever present) becomes null."""
+    if isinstance(value, dict):
+        return {k: _finite_or_none(v) for k, v in value.items()}
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
 
 
 def _json_default(value):

@@ -77,6 +77,11 @@ def test_existing_output_folder_is_replaced_whole(tmp_path):
     result = run_rmini("run", DYNAMIC, "--duration", "1", "--output", out, "--no-progress", "--no-replay")
     assert result.returncode == 0, result.stderr
     assert not (out / "stale.txt").exists() and (out / "summary.json").exists()
+    # Strict JSON: no obstacle was present in the first second, so no clearance was measured.
+    def reject(constant):
+        raise ValueError(constant)
+    summary = json.loads((out / "summary.json").read_text(), parse_constant=reject)
+    assert summary["min_clearance_m"] is None
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no partial or retired folders left
 
 
