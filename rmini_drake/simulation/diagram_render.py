@@ -20,7 +20,8 @@ from rmini_drake.paths import DIAGRAMS_DIR, SCENARIOS_DIR
 DIAGRAM_SCENARIO = SCENARIOS_DIR / "seed_dynamic_50.yaml"
 DOT_PATH = DIAGRAMS_DIR / "simulation.dot"
 SVG_PATH = DIAGRAMS_DIR / "simulation.svg"
-_ID = re.compile(r"\b(cluster|s|_)(\d+)")
+_ID = re.compile(r"\b(clusters|cluster|s|_)(\d+)")
+_DRAKE_LINE = re.compile(r"^// drake (\S+)$", re.MULTILINE)
 
 
 def normalise_ids(dot: str) -> str:
@@ -51,7 +52,20 @@ def simulation_dot() -> str:
 
     scenario = load_scenario(DIAGRAM_SCENARIO)
     sim = build_simulation(scenario, build_planning_problem(scenario, parallelism=False), Meshcat())
-    return normalise_ids(sim.diagram.GetGraphvizString(max_depth=2))
+    # Drake's own systems gain ports between versions, so the picture names the version.
+    return f"// drake {drake_version()}\n" + normalise_ids(sim.diagram.GetGraphvizString(max_depth=2))
+
+
+def drake_version() -> str:
+    from importlib.metadata import version
+    return version("drake")
+
+
+def committed_drake_version() -> str | None:
+    if not DOT_PATH.exists():
+        return None
+    match = _DRAKE_LINE.search(DOT_PATH.read_text())
+    return match.group(1) if match else None
 
 
 def dot_hash(dot: str) -> str:

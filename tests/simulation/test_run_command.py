@@ -117,5 +117,9 @@ duration_s: 6.0
 
 
 def test_rendered_diagram_is_up_to_date():
+    from rmini_drake.simulation.diagram_render import committed_drake_version, drake_version
+    if committed_drake_version() != drake_version():
+        pytest.skip(f"diagrams/ was rendered with drake {committed_drake_version()}; this environment has "
+                    f"{drake_version()}, whose own systems have other ports (checked on the default environment)")
     result = run_rmini("diagram", "--check")
     assert result.returncode == 0, result.stdout
