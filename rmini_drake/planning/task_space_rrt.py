@@ -33,6 +33,12 @@ TASK_SPACE_RRT = "TaskSpaceRRT"
 WORKSPACE_LOW = (-0.9, -0.9, 0.0)
 WORKSPACE_HIGH = (0.9, 0.9, 1.2)
 EDGE_IK_TOLERANCE = 1e-4
+# A new pose is one RRT step from its parent, so Newton converges in a few iterations
+# when it converges at all; capping it makes unreachable samples cheap to reject.
+EDGE_IK_MAX_ITERATIONS = 15
+# Default step in SE(3) (OMPL's metric: metres + radians). OMPL's default (20 % of the
+# space extent, about 1.0 here) routinely jumps IK branches between parent and child.
+DEFAULT_RANGE = 0.25
 
 
 def _pose_of(state) -> RigidTransform:
@@ -80,7 +86,7 @@ class TaskSpaceRrt:
     def __init__(self, world: PlanningWorld, ik: NewtonIk, settings: PlannerSettings,
                  max_joint_step: float = 1.0):
         self.world = world
-        self.ik = ik
+        self.ik = NewtonIk(ik.kinematics, max_iterations=EDGE_IK_MAX_ITERATIONS)
         self.settings = settings.validate()
         self.max_joint_step = max_joint_step
         self.space = ob.SE3StateSpace()
@@ -139,8 +145,7 @@ class TaskSpaceRrt:
         pdef = ob.ProblemDefinition(self.si)
         pdef.setStartAndGoalStates(start_state, goal_state)
         planner = og.RRT(self.si)
-        if self.settings.range > 0:
-            planner.setRange(self.settings.range)
+        planner.setRange(self.settings.range if self.settings.range > 0 else DEFAULT_RANGE)
         planner.setProblemDefinition(pdef)
         planner.setup()
         remaining = max(1e-4, began + self.settings.time_limit_s - time.perf_counter())
