@@ -21,12 +21,19 @@ def add_parser(subparsers):
     parser.add_argument("--meshcat", action="store_true",
                         help="serve the live scene in meshcat and run at real time (prints the URL)")
     parser.add_argument("--no-replay", action="store_true", help="do not write replay.html")
+    parser.add_argument("--obstacle-phase", type=float, default=None,
+                        help="phase (rad) of every harmonic moving obstacle (overrides harmonic.phase_rad)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
 
-def apply_overrides(scenario, duration=None, seed=None, speed=None, replay=None):
+def apply_overrides(scenario, duration=None, seed=None, speed=None, replay=None, obstacle_phase=None):
     spec = scenario.spec
+    if obstacle_phase is not None:
+        if not math.isfinite(obstacle_phase):
+            raise RminiUserError(f"--obstacle-phase must be finite, got {obstacle_phase}")
+        scenario = with_obstacle_phase(scenario, obstacle_phase)
+        spec = scenario.spec
     if duration is not None:
         if not (math.isfinite(duration) and duration > 0):
             raise RminiUserError(f"--duration must be a positive number of seconds, got {duration}")
@@ -42,6 +49,23 @@ def apply_overrides(scenario, duration=None, seed=None, speed=None, replay=None)
     return dataclasses.replace(scenario, spec=spec)
 
 
+def with_obstacle_phase(scenario, phase: float):
+    """The scenario with every harmonic moving obstacle at the given phase."""
+    from rmini_drake.simulation.obstacle_motion import HarmonicMotion
+
+    moving = []
+    for obstacle in scenario.moving_obstacles:
+        motion = obstacle.motion
+        if isinstance(motion, HarmonicMotion):
+            motion = HarmonicMotion(motion.center, motion.axis, motion.amplitude, motion.omega / (2 * math.pi), phase,
+                                    motion.appear_time)
+        moving.append(dataclasses.replace(obstacle, motion=motion))
+    specs = [dataclasses.replace(o, harmonic=dataclasses.replace(o.harmonic, phase_rad=phase)) if o.harmonic else o
+             for o in scenario.spec.moving_obstacles]
+    return dataclasses.replace(scenario, moving_obstacles=tuple(moving),
+                               spec=dataclasses.replace(scenario.spec, moving_obstacles=specs))
+
+
 def output_folder(scenario, override: Path | None) -> Path:
     if override is not None:
         return override
@@ -54,7 +78,7 @@ def run(args) -> int:
     from rmini_drake.simulation.runner import simulate
 
     scenario = apply_overrides(load_scenario(args.scenario), args.duration, args.seed, args.speed,
-                               False if args.no_replay else None)
+                               False if args.no_replay else None, args.obstacle_phase)
     meshcat = None
     if args.meshcat:
         from pydrake.geometry import Meshcat

@@ -139,3 +139,6 @@ class ExperimentSpec:
     workers: int = 2
     duration_s: float = 0.0  # 0: each scenario's own duration
     replay: bool = False  # replay.html per run (large for 5-minute runs)
+    # Start each iteration at a phase of the obstacles' oscillation drawn from its seed, as
+    # a lab run starts whenever it starts; false keeps every scenario's own phase.
+    random_obstacle_phase: bool = True

@@ -5,9 +5,11 @@ Each run is a separate `rmini run` process (OMPL takes one seed per process), at
 the time to first collision per iteration (NC when none), the mean time to first
 collision over the runs that collided and the collision count, beside the paper's.
 
-Why each collision happened is read from the run's leg log: the leg during which the arm
-touched the obstacle, and the obstacle's state in that leg's snapshot (absent, moving
-towards the robot, or away from it).
+Why each collision happened comes from each run's summary (simulation.collision_cause):
+what the snapshot of the leg running at contact missed. By default each iteration starts
+at a phase of the obstacle's oscillation drawn from its seed (a lab run starts whenever
+it starts); otherwise every iteration of a row would meet the obstacle identically. The
+phase keeps the obstacle in the far half of its stroke when it enters the scene.
 """
 
 from __future__ import annotations
@@ -52,9 +54,18 @@ def load_experiment(path: Path) -> tuple[ExperimentSpec, list[Path]]:
     return spec, scenarios
 
 
-def _run_one(scenario: Path, seed: int, output: Path, duration: float, replay: bool) -> dict:
+def iteration_phase(seed: int) -> float:
+    """The obstacle phase of an iteration, drawn from its seed: uniform in [0, pi), so the
+    oscillating obstacle enters the scene in the far half of its stroke (sin >= 0), as a
+    person placing it would, never on top of the arm."""
+    return float(np.random.default_rng(seed).uniform(0.0, np.pi))
+
+
+def _run_one(scenario: Path, seed: int, output: Path, duration: float, replay: bool, random_phase: bool) -> dict:
     command = [sys.executable, "-m", "rmini_drake.cli", "run", str(scenario), "--seed", str(seed),
                "--output", str(output), "--no-progress"]
+    if random_phase:
+        command += ["--obstacle-phase", repr(iteration_phase(seed))]
     if duration > 0:
         command += ["--duration", str(duration)]
     if not replay:
@@ -63,29 +74,7 @@ def _run_one(scenario: Path, seed: int, output: Path, duration: float, replay: b
     if completed.returncode != 0:
         raise RuntimeError(f"run {output.name} failed (exit {completed.returncode}): "
                            f"{completed.stderr.strip()[-1500:]}")
-    summary = json.loads((output / "summary.json").read_text())
-    summary["cause"] = collision_cause(summary, json.loads((output / "legs.json").read_text()))
-    return summary
-
-
-def collision_cause(summary: dict, legs: list[dict]) -> str | None:
-    """Why the first collision happened, from the leg that was running at that moment."""
-    t = summary.get("time_to_first_collision_s")
-    if t is None:
-        return None
-    running = [leg for leg in legs if leg["solved"] and leg["effective_at_s"] <= t]
-    leg = running[-1] if running else None
-    if leg is None or t < leg["requested_at_s"]:
-        return "arm holding still"
-    velocities = leg.get("snapshot_velocity") or []
-    positions = leg.get("snapshot") or []
-    if not positions or positions[0] is None:
-        return "leg planned before the obstacle was in the scene"
-    # Approaching: the obstacle's velocity points towards the robot's base (the origin).
-    position, velocity = np.array(positions[0]), np.array(velocities[0])
-    radial = float(position[:2] @ velocity[:2])
-    return "leg planned while the obstacle was approaching" if radial < 0 else \
-        "leg planned while the obstacle was moving away"
+    return json.loads((output / "summary.json").read_text())
 
 
 def run_experiment(spec: ExperimentSpec, scenarios: list[Path], output: Path, progress=print) -> dict:
@@ -98,7 +87,8 @@ def run_experiment(spec: ExperimentSpec, scenarios: list[Path], output: Path, pr
     began = time.perf_counter()
     results = {}
     with ThreadPoolExecutor(max_workers=spec.workers) as pool:  # threads wait on processes
-        futures = {pool.submit(_run_one, scenario, seed, run_dir, spec.duration_s, spec.replay): (label, k)
+        futures = {pool.submit(_run_one, scenario, seed, run_dir, spec.duration_s, spec.replay,
+                               spec.random_obstacle_phase): (label, k)
                    for label, k, scenario, seed, run_dir in jobs}
         for done, future in enumerate(futures, start=1):
             label, k = futures[future]
@@ -153,7 +143,7 @@ def format_markdown(report: dict) -> str:
         lines.append(f"| {label} | " + " | ".join("NC" if v is None else str(v) for v in values) + " |")
     causes: dict[str, int] = {}
     for run in collided:
-        causes[run["cause"]] = causes.get(run["cause"], 0) + 1
+        causes[run["collision_cause"]] = causes.get(run["collision_cause"], 0) + 1
     lines += ["", "## Summary", "",
               "| | ours | paper |", "|---|---|---|",
               f"| runs that collided | {len(collided)} of {len(runs)} | {TABLE5_COLLIDED} of {TABLE5_RUNS} |",

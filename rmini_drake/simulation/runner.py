@@ -23,6 +23,7 @@ from tqdm import tqdm
 
 from rmini_drake.planning.motion_planner import seed_ompl
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
+from rmini_drake.simulation.collision_cause import collision_cause
 from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
 from rmini_drake.simulation.run_outputs import write_joint_plot, write_timeseries
 
@@ -42,6 +43,7 @@ class RunSummary:
     collided: bool
     time_to_first_collision_s: float | None
     first_collision_with: str | None
+    collision_cause: str | None
     min_clearance_m: float
     legs_completed: int
     legs_failed: int
@@ -52,7 +54,8 @@ class RunSummary:
     wall_time_breakdown_s: dict
 
     def paragraph(self) -> str:
-        outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s"
+        outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s "
+                   f"({self.collision_cause})"
                    if self.collided else f"did not collide in {self.duration_run_s:.0f} s")
         clearance = (f"minimum clearance {self.min_clearance_m:.3f} m" if np.isfinite(self.min_clearance_m)
                      else "no obstacle was present")
@@ -121,11 +124,17 @@ def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat
     contact_time, contact_with = sim.monitor.first_contact(monitor_context)
     run_s = contact_time if (spec.stop_on_first_collision and contact_time is not None) else context.get_time()
     planning_walls = [leg.planning_wall_s for leg in planner_state.log]
+    moving_names = [m.name for m in scenario.moving_obstacles]
+    contact_index = moving_names.index(contact_with) if contact_with in moving_names else None
+    contact_position = (scenario.moving_obstacles[contact_index].motion.sample(contact_time).position
+                        if contact_index is not None else None)
+    cause = collision_cause(contact_time, contact_index, contact_position, planner_state.log)
     summary = RunSummary(
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
         planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=end,
         duration_run_s=float(run_s), collided=contact_time is not None, time_to_first_collision_s=contact_time,
-        first_collision_with=contact_with, min_clearance_m=sim.monitor.min_clearance(monitor_context),
+        first_collision_with=contact_with, collision_cause=cause,
+        min_clearance_m=sim.monitor.min_clearance(monitor_context),
         legs_completed=planner_state.legs_completed, legs_failed=planner_state.legs_failed,
         planning_time_median_s=float(np.median(planning_walls)) if planning_walls else None,
         planning_time_p95_s=float(np.percentile(planning_walls, 95)) if planning_walls else None,
