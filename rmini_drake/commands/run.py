@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from pathlib import Path
 
 from rmini_drake.errors import RminiUserError
@@ -21,6 +22,8 @@ def add_parser(subparsers):
     parser.add_argument("--meshcat", action="store_true",
                         help="serve the live scene in meshcat and run at real time (prints the URL)")
     parser.add_argument("--no-replay", action="store_true", help="do not write replay.html")
+    parser.add_argument("--hardware", action="store_true",
+                        help="run on the physical arm through `rmini driver` (the scenario's hardware: block)")
     parser.add_argument("--obstacle-phase", type=float, default=None,
                         help="phase (rad) of every harmonic moving obstacle (overrides harmonic.phase_rad)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -86,8 +89,12 @@ def run(args) -> int:
         print(f"meshcat: {meshcat.web_url()}")
     output = output_folder(scenario, args.output)
     summary = simulate(scenario, scenario.spec.planner.seed, output, meshcat=meshcat,
-                       progress=not args.no_progress, realtime_rate=1.0 if args.meshcat else 0.0)
+                       progress=not args.no_progress, realtime_rate=1.0 if args.meshcat else 0.0,
+                       hardware=args.hardware)
     print(summary.paragraph())
     print(f"results: {output}/summary.json, timeseries.csv, joints.png"
           + (f", replay.html (open {output}/replay.html in a browser)" if scenario.spec.output.replay else ""))
+    if summary.station_fault:
+        print(f"rmini: hardware fault: {summary.station_fault}", file=sys.stderr)
+        return 3
     return 0

@@ -201,6 +201,15 @@ def _validate_run_settings(source: str, spec: Scenario) -> None:
     if spec.simulation.monitor_period_s > 0.01 + 1e-12:
         raise located(source, "simulation.monitor_period_s",
                       "must be at most 0.01 s (the collision metric's resolution)")
+    if spec.hardware is not None:
+        hw = spec.hardware
+        if not hw.lcm_url.startswith(("udpm://", "memq://")):
+            raise located(source, "hardware.lcm_url", f"unknown LCM URL {hw.lcm_url!r} (expected udpm://... or memq://)")
+        for field_name in ("status_timeout_s", "startup_timeout_s"):
+            if getattr(hw, field_name) <= 0:
+                raise located(source, f"hardware.{field_name}", f"must be positive, got {getattr(hw, field_name)}")
+        if not (hw.command_channel and hw.status_channel) or hw.command_channel == hw.status_channel:
+            raise located(source, "hardware", "command_channel and status_channel must be two different names")
     if spec.output.replay_fps <= 0:
         raise located(source, "output.replay_fps", f"must be positive, got {spec.output.replay_fps}")
 
@@ -212,9 +221,10 @@ class PlanningProblem:
     scenario: LoadedScenario
     world: PlanningWorld
     ik: NewtonIk
-    start_q: np.ndarray
+    start_q: np.ndarray  # where the arm starts: the initial target's joints (or, on hardware, measured)
     goal: object  # pose (7 values) or joints (6 values), as the scenario gave it
     goal_q: np.ndarray  # the goal joints a joint-space planner uses (nearest branch to start)
+    initial_q: np.ndarray | None = None  # the initial target's joints
 
 
 def _describe_contacts(world: PlanningWorld, q) -> str:
@@ -251,7 +261,7 @@ def build_planning_problem(scenario: LoadedScenario, parallelism: bool = True) -
     goal_q = resolve_target(world, resolver, scenario.source, "goal", spec.goal, start_q)
     goal = spec.goal.pose if spec.goal.pose else spec.goal.joints
     _check_moving_obstacles_start_clear(scenario, world, start_q)
-    return PlanningProblem(scenario, world, ik, start_q, goal, goal_q)
+    return PlanningProblem(scenario, world, ik, start_q, goal, goal_q, initial_q=start_q.copy())
 
 
 def _check_moving_obstacles_start_clear(scenario: LoadedScenario, world: PlanningWorld, start_q) -> None:

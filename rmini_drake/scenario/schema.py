@@ -104,6 +104,17 @@ class OutputSpec:
 
 
 @dataclass
+class HardwareSpec:
+    """The physical arm, reached through `rmini driver` over LCM (`rmini run --hardware`)."""
+
+    lcm_url: str = "udpm://239.255.76.67:7667?ttl=0"
+    command_channel: str = "RMINI_COMMAND"
+    status_channel: str = "RMINI_STATUS"
+    status_timeout_s: float = 0.1  # status older than this stops the run (>= 0.1 s is sensible)
+    startup_timeout_s: float = 5.0  # wait this long for the first status
+
+
+@dataclass
 class Scenario:
     name: str = ""
     description: str = ""
@@ -120,6 +131,7 @@ class Scenario:
     stop_on_first_collision: bool = True
     simulation: SimulationSpec = field(default_factory=SimulationSpec)
     output: OutputSpec = field(default_factory=OutputSpec)
+    hardware: HardwareSpec | None = None  # present: the scenario can run on the physical arm
 
 
 @dataclass

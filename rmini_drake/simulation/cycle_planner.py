@@ -105,7 +105,7 @@ class CycleSpacePlanner(LeafSystem):
 
     def __init__(self, leg_planner: LegPlanner, targets: list, q_initial, obstacle_names: list[str],
                  latency_model: str, fixed_latency_s: float, retry_delay_s: float, period_s: float,
-                 mode=None):
+                 mode=None, first_target: int = 1):
         super().__init__()
         self.set_name("cycle_space_planner")
         self._leg_planner = leg_planner
@@ -117,7 +117,7 @@ class CycleSpacePlanner(LeafSystem):
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
         self._obstacle_ports = [self.DeclareVectorInputPort(f"{name}.state", 7) for name in obstacle_names]
         initial = CycleState(command=JointCommandTrajectory.hold(q_initial, 0.0), leg_end_s=0.0,
-                             next_target=1 % len(self._targets), leg_active=False)
+                             next_target=first_target % len(self._targets), leg_active=False)
         self._state_index = self.DeclareAbstractState(AbstractValue.Make(initial))
         self.DeclareAbstractOutputPort("command_trajectory",
                                        lambda: AbstractValue.Make(JointCommandTrajectory.hold(q_initial, 0.0)),

@@ -57,7 +57,12 @@ def cycle_targets(scenario: LoadedScenario) -> list:
 
 
 def build_simulation(scenario: LoadedScenario, problem: PlanningProblem, meshcat: Meshcat | None = None,
-                     station_factory=None) -> SimulationDiagram:
+                     station_factory=None, first_target: int = 1) -> SimulationDiagram:
+    """The full diagram; `station_factory(scenario)` swaps in another station (hardware).
+
+    first_target: the cycle target of the first leg (1: the arm starts at the initial
+    pose; 0: it starts elsewhere, e.g. wherever the physical arm is, and goes there first).
+    """
     spec = scenario.spec
     moving = list(scenario.moving_obstacles)
     names = [m.name for m in moving]
@@ -83,7 +88,7 @@ def build_simulation(scenario: LoadedScenario, problem: PlanningProblem, meshcat
     planning = spec.planning
     planner = builder.AddSystem(CycleSpacePlanner(
         leg_planner, cycle_targets(scenario), problem.start_q, names, planning.latency, planning.fixed_latency_s,
-        planning.retry_delay_s, spec.simulation.planner_period_s))
+        planning.retry_delay_s, spec.simulation.planner_period_s, first_target=first_target))
     follower = builder.AddSystem(CommandFollower())
     builder.Connect(planner.GetOutputPort("command_trajectory"), follower.get_input_port())
     builder.Connect(follower.get_output_port(), station.GetInputPort("r_mini.position"))

@@ -21,6 +21,7 @@ from pydrake.systems.analysis import Simulator, SimulatorStatus
 from pydrake.systems.framework import EventStatus
 from tqdm import tqdm
 
+from rmini_drake.errors import RminiUserError
 from rmini_drake.planning.motion_planner import seed_ompl
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
 from rmini_drake.simulation.collision_cause import collision_cause
@@ -44,6 +45,7 @@ class RunSummary:
     time_to_first_collision_s: float | None
     first_collision_with: str | None
     collision_cause: str | None
+    station_fault: str | None
     min_clearance_m: float
     legs_completed: int
     legs_failed: int
@@ -59,12 +61,22 @@ class RunSummary:
                    if self.collided else f"did not collide in {self.duration_run_s:.0f} s")
         clearance = (f"minimum clearance {self.min_clearance_m:.3f} m" if np.isfinite(self.min_clearance_m)
                      else "no obstacle was present")
+        if self.station_fault:
+            outcome = f"stopped at t = {self.duration_run_s:.2f} s on a station fault: {self.station_fault}"
         return (f"{self.scenario} (seed {self.seed}, {self.mode} mode, {self.planner}, speed {self.speed_scaling:g}): "
                 f"the arm {outcome}; {clearance}; {self.legs_completed} legs "
                 f"completed, {self.legs_failed} failed; planning median "
                 f"{_fmt_ms(self.planning_time_median_s)}, p95 {_fmt_ms(self.planning_time_p95_s)}. "
                 f"Simulated {self.duration_run_s:.1f} s in {self.wall_time_s:.1f} s of wall time "
                 f"({self.real_time_factor:.1f}x real time).")
+
+
+def _fault_text(code: float) -> str | None:
+    if code == 0:
+        return None
+    if code == 2:
+        return "arm status went stale (driver, serial link or arm lost): commands stopped, the driver holds the arm"
+    return "the driver reported a fault (robot_mode not idle/move): commands stopped, the arm holds"
 
 
 def _fmt_ms(value):
@@ -80,33 +92,71 @@ def _initialize(sim: SimulationDiagram, simulator: Simulator, q0) -> None:
     interpolator.set_initial_position(interpolator.GetMyMutableContextFromRoot(context), q0)
 
 
+def _hardware_setup(scenario: LoadedScenario, problem):
+    """Connects to the driver, waits for the first status and starts from the measured pose."""
+    from rmini_drake.simulation.hardware_station import (HardwareSettings, make_hardware_station, open_lcm,
+                                                         wait_for_first_status)
+    hw = scenario.spec.hardware
+    settings = HardwareSettings(hw.lcm_url, hw.command_channel, hw.status_channel, hw.status_timeout_s,
+                                hw.startup_timeout_s)
+    lcm = open_lcm(hw.lcm_url)
+    first = wait_for_first_status(lcm, settings)
+    q0 = np.asarray(first.joint_position, dtype=float)
+    if not problem.world.config_free(q0):
+        raise RminiUserError(f"the arm's measured pose {np.round(q0, 3).tolist()} is in collision (or within the "
+                             "clearance margin) in the scenario: move it clear first")
+    problem.start_q = q0
+    at_initial = np.allclose(q0, problem.initial_q, atol=0.02)
+
+    def factory(loaded):
+        return make_hardware_station(settings, lcm, first, list(loaded.static_obstacles),
+                                     [m.placed for m in loaded.moving_obstacles], loaded.robot_model)
+    return factory, (1 if at_initial else 0)
+
+
 def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat | None = None,
-             progress: bool = True, realtime_rate: float = 0.0) -> RunSummary:
-    """Runs the scenario and writes its results into `output` (replaced atomically)."""
+             progress: bool = True, realtime_rate: float = 0.0, hardware: bool = False) -> RunSummary:
+    """Runs the scenario and writes its results into `output` (replaced atomically).
+
+    hardware=True swaps the simulated station for the hardware station (the physical arm
+    through `rmini driver`), runs at real time, and ends the run on a station fault.
+    """
     spec = scenario.spec
     seed_ompl(seed)
     began = time.perf_counter()
     problem = build_planning_problem(scenario)
     if meshcat is None and spec.output.replay:
         meshcat = Meshcat()
-    sim = build_simulation(scenario, problem, meshcat)
+    factory, first_target = (None, 1)
+    if hardware:
+        if spec.hardware is None:
+            raise RminiUserError(f"{scenario.source}: --hardware needs a 'hardware:' block (lcm_url, channels)")
+        factory, first_target = _hardware_setup(scenario, problem)
+        realtime_rate = 1.0
+    sim = build_simulation(scenario, problem, meshcat, station_factory=factory, first_target=first_target)
     setup_s = time.perf_counter() - began
     simulator = Simulator(sim.diagram)
     simulator.set_target_realtime_rate(realtime_rate)
-    _initialize(sim, simulator, problem.start_q)
+    if not hardware:
+        _initialize(sim, simulator, problem.start_q)
     if sim.visualizer is not None:
         # Positional: the keyword was renamed between drake 1.51 and 1.58.
         sim.visualizer.StartRecording(realtime_rate > 0)
     simulator.Initialize()
     context = simulator.get_context()
     monitor_context = sim.monitor.GetMyContextFromRoot(context)
-    if spec.stop_on_first_collision:
-        # Stop at the step that records the first contact (the paper's metric), not a chunk later.
-        def stop_on_contact(root_context):
-            if sim.monitor.first_contact(sim.monitor.GetMyContextFromRoot(root_context))[0] is not None:
-                return EventStatus.ReachedTermination(sim.monitor, "first contact")
-            return EventStatus.Succeeded()
-        simulator.set_monitor(stop_on_contact)
+    fault_port = sim.station.GetOutputPort("r_mini.fault")
+
+    # Stop at the step that records the first contact (the paper's metric), not a chunk
+    # later; and at once on a station fault (the hardware path fails safe).
+    def stop_conditions(root_context):
+        if spec.stop_on_first_collision and \
+                sim.monitor.first_contact(sim.monitor.GetMyContextFromRoot(root_context))[0] is not None:
+            return EventStatus.ReachedTermination(sim.monitor, "first contact")
+        if fault_port.Eval(sim.station.GetMyContextFromRoot(root_context))[0] != 0:
+            return EventStatus.ReachedTermination(sim.station, "station fault")
+        return EventStatus.Succeeded()
+    simulator.set_monitor(stop_conditions)
     sim_began = time.perf_counter()
     end = spec.duration_s
     bar = tqdm(total=round(end, 3), desc=spec.name, unit="sim s", disable=not progress, leave=False,
@@ -120,9 +170,11 @@ def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat
             break
     bar.close()
     simulate_s = time.perf_counter() - sim_began
+    fault_code = float(fault_port.Eval(sim.station.GetMyContextFromRoot(context))[0])
     planner_state = sim.planner.cycle_state(sim.planner.GetMyContextFromRoot(context))
     contact_time, contact_with = sim.monitor.first_contact(monitor_context)
     run_s = contact_time if (spec.stop_on_first_collision and contact_time is not None) else context.get_time()
+    run_s = min(run_s, context.get_time())
     planning_walls = [leg.planning_wall_s for leg in planner_state.log]
     moving_names = [m.name for m in scenario.moving_obstacles]
     contact_index = moving_names.index(contact_with) if contact_with in moving_names else None
@@ -133,7 +185,7 @@ def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
         planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=end,
         duration_run_s=float(run_s), collided=contact_time is not None, time_to_first_collision_s=contact_time,
-        first_collision_with=contact_with, collision_cause=cause,
+        first_collision_with=contact_with, collision_cause=cause, station_fault=_fault_text(fault_code),
         min_clearance_m=sim.monitor.min_clearance(monitor_context),
         legs_completed=planner_state.legs_completed, legs_failed=planner_state.legs_failed,
         planning_time_median_s=float(np.median(planning_walls)) if planning_walls else None,
