@@ -6,10 +6,10 @@ import argparse
 import logging
 import sys
 
-from rmini_drake.commands import bench_ik, emulate_arm, model
+from rmini_drake.commands import bench_ik, driver, emulate_arm, model
 from rmini_drake.errors import RminiUserError
 
-COMMANDS = [model, bench_ik, emulate_arm]
+COMMANDS = [model, bench_ik, driver, emulate_arm]
 
 
 def build_parser() -> argparse.ArgumentParser:

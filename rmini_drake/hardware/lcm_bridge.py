@@ -1,0 +1,137 @@
+"""LCM for the driver: URL checks, a DrakeLcm that is known to work, and the Panda message codecs.
+
+DrakeLcm accepts any URL and only prints an error from the C library when it cannot use
+it, so `open_lcm` checks the URL itself and then sends a probe message to itself: a
+driver that cannot hear its own multicast (no route, bad group) stops at start-up with
+a one-line error instead of running deaf. Decoding a command never raises: it returns
+the positions or the name of the rejection counter.
+"""
+
+from __future__ import annotations
+
+import ipaddress
+import math
+import os
+import time
+from urllib.parse import parse_qs, urlsplit
+
+from drake import lcmt_drake_signal, lcmt_panda_command, lcmt_panda_status
+
+from rmini_drake.errors import RminiUserError
+from rmini_drake.hardware.lcm_conventions import DIAG_FIELDS
+from rmini_drake.hardware.protocol import NUM_JOINTS
+
+_UDPM_OPTIONS = {"ttl", "recv_buf_size"}
+
+
+def validate_lcm_url(url: str) -> str:
+    """Returns the URL if the driver can use it; RminiUserError naming the problem otherwise."""
+    parts = urlsplit(url)
+    if parts.scheme == "memq":
+        raise RminiUserError(f"--lcm-url {url}: memq:// works only inside one process; the driver "
+                             "is a separate process (use udpm://GROUP:PORT?ttl=0)")
+    if parts.scheme != "udpm":
+        raise RminiUserError(f"--lcm-url {url}: unknown LCM provider {parts.scheme!r} "
+                             "(use udpm://GROUP:PORT?ttl=0)")
+    try:
+        group = ipaddress.IPv4Address(parts.hostname or "")
+        port = parts.port
+    except ValueError as error:
+        raise RminiUserError(f"--lcm-url {url}: {error}") from None
+    if not group.is_multicast:
+        raise RminiUserError(f"--lcm-url {url}: {group} is not a multicast address (224.0.0.0/4)")
+    if port is None or not 0 < port < 65536:
+        raise RminiUserError(f"--lcm-url {url}: needs a port, e.g. udpm://{group}:7667?ttl=0")
+    options = parse_qs(parts.query, keep_blank_values=True)
+    unknown = sorted(set(options) - _UDPM_OPTIONS)
+    if unknown:
+        raise RminiUserError(f"--lcm-url {url}: unknown option {unknown[0]!r} (known: ttl, recv_buf_size)")
+    for name, values in options.items():
+        if not values[-1].isdigit():
+            raise RminiUserError(f"--lcm-url {url}: option {name} must be a whole number")
+    return url
+
+
+def open_lcm(url: str, probe_timeout: float = 1.0):
+    """A DrakeLcm on a checked URL that has been seen to deliver its own messages."""
+    from pydrake.lcm import DrakeLcm
+
+    validate_lcm_url(url)
+    lcm = DrakeLcm(url)
+    channel = f"RMINI_PROBE_{os.getpid()}"
+    heard = []
+    subscription = lcm.Subscribe(channel, heard.append)
+    deadline = time.monotonic() + probe_timeout
+    while not heard and time.monotonic() < deadline:
+        lcm.Publish(channel, b"probe")
+        lcm.HandleSubscriptions(50)
+    del subscription
+    if not heard:
+        raise RminiUserError(f"--lcm-url {url}: a probe message did not come back within {probe_timeout:g} s "
+                             "(no multicast route? on one machine: ip route add 224.0.0.0/4 dev lo)")
+    return lcm
+
+
+def decode_command(data: bytes):
+    """(positions, None) for a usable lcmt_panda_command, or (None, rejection counter suffix)."""
+    try:
+        message = lcmt_panda_command.decode(data)
+    except Exception:  # a foreign message type or truncated bytes
+        return None, "malformed"
+    if message.num_joint_position != NUM_JOINTS or len(message.joint_position) != NUM_JOINTS:
+        return None, "joint_count"
+    if message.control_mode_expected not in (0, lcmt_panda_status.CONTROL_MODE_POSITION):
+        return None, "control_mode"
+    positions = [float(v) for v in message.joint_position]
+    if not all(math.isfinite(v) for v in positions):
+        return None, "non_finite"
+    return positions, None
+
+
+def encode_command(positions, utime: int = 0) -> bytes:
+    """An lcmt_panda_command for position control (what PandaCommandSender publishes)."""
+    message = lcmt_panda_command()
+    message.utime = int(utime)
+    message.num_joint_position = len(positions)
+    message.joint_position = [float(v) for v in positions]
+    message.control_mode_expected = lcmt_panda_status.CONTROL_MODE_POSITION
+    return message.encode()
+
+
+def encode_status(*, utime: int, position, velocity, position_desired, robot_mode: int, robot_utime: int,
+                  success_rate: float) -> bytes:
+    message = lcmt_panda_status()
+    message.utime = int(utime)
+    message.num_joints = NUM_JOINTS
+    zeros = [0.0] * NUM_JOINTS
+    message.joint_position = [float(v) for v in position]
+    message.joint_position_desired = [float(v) for v in position_desired]
+    message.joint_velocity = [float(v) for v in velocity]
+    message.joint_velocity_desired = zeros
+    message.joint_acceleration_desired = zeros
+    message.joint_torque = zeros
+    message.joint_torque_desired = zeros
+    message.joint_torque_external = zeros
+    message.control_command_success_rate = float(success_rate)
+    message.robot_mode = int(robot_mode)
+    message.robot_utime = int(robot_utime)
+    message.control_mode = lcmt_panda_status.CONTROL_MODE_POSITION
+    return message.encode()
+
+
+def decode_status(data: bytes):
+    return lcmt_panda_status.decode(data)
+
+
+def encode_diag(values: dict, utime: int) -> bytes:
+    message = lcmt_drake_signal()
+    message.dim = len(DIAG_FIELDS)
+    message.coord = list(DIAG_FIELDS)
+    message.val = [float(values.get(name, 0.0)) for name in DIAG_FIELDS]
+    message.timestamp = int(utime)
+    return message.encode()
+
+
+def decode_diag(data: bytes) -> dict[str, float]:
+    message = lcmt_drake_signal.decode(data)
+    return dict(zip(message.coord, message.val))
