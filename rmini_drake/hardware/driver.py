@@ -5,9 +5,11 @@ Like Drake's iiwa and Panda drivers it runs in its own process with its own Drak
 `rate` Hz (100 by default):
 
 * a STATUS from the arm is published on the status channel as soon as it arrives;
-* each period the driver takes the *latest* command (older ones are superseded), runs it
-  through the `SafetyFilter` (start-up guard, clamping, jump latch, expiry, velocity
-  step limit) and sends one COMMAND frame: a target, HOLD, or RESET_FAULT;
+* LCM is polled every millisecond (pydrake's subscriptions queue one message only); each
+  command is validated on arrival, and each period the driver takes the *latest* one
+  (older ones are superseded), runs it through the `SafetyFilter` (start-up guard,
+  clamping, jump latch, expiry, velocity step limit) and sends one COMMAND frame: a
+  target, HOLD, or RESET_FAULT;
 * the link's health (`ArmLink.faults`) forces HOLD when the port fails, the arm falls
   silent or acknowledgements come too late, and shows in `robot_mode` (kOther);
 * diagnostics (fault bits, counters, rates) go out on the diag channel at 10 Hz.
@@ -51,6 +53,10 @@ from rmini_drake.robot_description import load_robot_description
 
 # wire bytes of one STATUS frame: COBS adds one byte, plus the 0x00 delimiter
 STATUS_WIRE_BYTES = PAYLOAD_LENGTH[MsgType.STATUS] + 2
+# pydrake's DrakeLcm gives each subscription a queue of ONE message (a message arriving while
+# one waits is dropped) and HandleSubscriptions(timeout) holds the GIL while it blocks, so
+# the loop polls LCM without blocking at least this often.
+LCM_POLL_PERIOD = 0.001
 
 
 @dataclass(frozen=True)
@@ -165,10 +171,11 @@ class Driver:
                 now = time.monotonic()
                 if self.config.duration is not None and now - start >= self.config.duration:
                     break
-                self._wait_for_serial(next_tick - now)
+                self._wait_for_serial(min(next_tick - now, LCM_POLL_PERIOD))
                 now = time.monotonic()
                 for status in self.link.poll(now):
                     self._on_status(status, now)
+                self.lcm.HandleSubscriptions(0)
                 if now >= next_tick:
                     self._lateness.append(now - next_tick)
                     self._control_step(now)
@@ -204,7 +211,7 @@ class Driver:
 
     def _control_step(self, now: float) -> None:
         self.loop_meter.tick(now)
-        self.lcm.HandleSubscriptions(0)  # every queued command; the filter keeps the latest
+        self.lcm.HandleSubscriptions(0)  # the filter keeps the latest command
         self.link.service(now)
         link_faults = self.link.faults(now)
         decision = self.safety.decide(now, link_ok=not link_faults)

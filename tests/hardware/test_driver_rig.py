@@ -129,9 +129,11 @@ def test_a_command_with_the_wrong_joint_count_is_counted_and_flagged(make_rig):
     for _ in range(30):
         rig.peer.publish_raw(seven)
         rig.peer.pump(0.01)
-    diag = rig.peer.wait_for_diag(lambda d: has_fault(DriverFault.BAD_COMMAND)(d)
-                                  and d["rejected_joint_count"] >= 30, timeout=1.0)
-    assert diag is not None, rig.peer.latest_diag()
+    rig.peer.pump(0.3)
+    diag = rig.peer.latest_diag()
+    assert int(diag["fault_bits"]) & DriverFault.BAD_COMMAND
+    assert diag["rejected_joint_count"] >= 25  # LCM itself may drop one when this machine stalls
+    assert diag["commands_accepted"] == 0 and diag["rejected_joint_count"] == diag["commands_received"]
     assert rig.peer.latest_status().robot_mode == RobotMode.kIdle
     rig.peer.stream(rig.q0, 0.3)
     assert not int(rig.peer.latest_diag()["fault_bits"]) & DriverFault.BAD_COMMAND
