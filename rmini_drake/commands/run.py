@@ -24,6 +24,7 @@ def add_parser(subparsers):
     parser.add_argument("--no-replay", action="store_true", help="do not write replay.html")
     parser.add_argument("--hardware", action="store_true",
                         help="run on the physical arm through `rmini driver` (the scenario's hardware: block)")
+    parser.add_argument("--lcm-url", default=None, help="with --hardware: override hardware.lcm_url")
     parser.add_argument("--obstacle-phase", type=float, default=None,
                         help="phase (rad) of every harmonic moving obstacle (overrides harmonic.phase_rad)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -82,6 +83,13 @@ def run(args) -> int:
 
     scenario = apply_overrides(load_scenario(args.scenario), args.duration, args.seed, args.speed,
                                False if args.no_replay else None, args.obstacle_phase)
+    if args.lcm_url is not None:
+        if scenario.spec.hardware is None:
+            raise RminiUserError(f"{args.scenario}: --lcm-url needs a 'hardware:' block in the scenario")
+        if not args.lcm_url.startswith(("udpm://", "memq://")):
+            raise RminiUserError(f"--lcm-url: unknown LCM URL {args.lcm_url!r} (expected udpm://... or memq://)")
+        hardware = dataclasses.replace(scenario.spec.hardware, lcm_url=args.lcm_url)
+        scenario = dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, hardware=hardware))
     meshcat = None
     if args.meshcat:
         from pydrake.geometry import Meshcat

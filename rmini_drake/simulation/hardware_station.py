@@ -57,12 +57,19 @@ def open_lcm(url: str) -> DrakeLcm:
         raise RminiUserError(f"hardware.lcm_url: cannot open LCM at {url!r} ({error})") from None
 
 
-def wait_for_first_status(lcm: DrakeLcm, settings: HardwareSettings) -> lcmt_panda_status:
-    """Blocks until the driver's first status (raises a clear error on timeout or bad joints)."""
+def wait_for_first_status(settings: HardwareSettings) -> lcmt_panda_status:
+    """Blocks until the driver's first status (raises a clear error on timeout or bad joints).
+
+    Uses an LCM instance of its own: a Python subscription on the diagram's instance would
+    be pumped inside AdvanceTo, which crashes drake 1.58 (DESIGN §3b).
+    """
+    lcm = open_lcm(settings.lcm_url)
     received = []
     lcm.Subscribe(settings.status_channel, lambda data: received.append(lcmt_panda_status.decode(data)))
     deadline = time.monotonic() + settings.startup_timeout_s
-    while not received and time.monotonic() < deadline:
+    # The first status, then one that says the driver is healthy (idle or moving): the
+    # driver may still be bringing the link up or settling a reset.
+    while time.monotonic() < deadline and not (received and received[-1].robot_mode in HEALTHY_MODES):
         lcm.HandleSubscriptions(20)
     if not received:
         raise RminiUserError(f"no status on {settings.status_channel} at {settings.lcm_url} within "
@@ -70,6 +77,9 @@ def wait_for_first_status(lcm: DrakeLcm, settings: HardwareSettings) -> lcmt_pan
     status = received[-1]
     if status.num_joints != 6:
         raise RminiUserError(f"{settings.status_channel}: the arm reports {status.num_joints} joints, r_mini has 6")
+    if status.robot_mode not in HEALTHY_MODES:
+        raise RminiUserError(f"{settings.status_channel}: the driver reports robot_mode {status.robot_mode} (not idle "
+                             "or moving) for the whole start-up wait: clear the fault (rmini driver's reset) first")
     return status
 
 
@@ -79,26 +89,33 @@ class StatusWatchdog(LeafSystem):
     Input port:  status (abstract lcmt_panda_status, from an LcmSubscriberSystem)
     Output ports: position (6), velocity (6), fault (1): 0 healthy, 1 robot_mode not
       idle/move (driver or arm fault), 2 no new status for `timeout_s`.
-    Discrete state: [last robot_utime, sim time it last changed, q (6), v (6)], updated
-      every `period_s`; it starts from the first status, never from zeros.
+    Discrete state: [last robot_utime, age (s), wall clock of the last update, q (6), v (6)],
+      updated every `period_s`; it starts from the first status, never from zeros.
+
+    The age is wall time during which the diagram was listening and heard nothing: each
+    update adds the wall time since the previous one, but at most `MAX_COUNTED_GAP_S`, so
+    a stall of the diagram itself (a long plan, during which no LCM is pumped and the arm
+    holds its last command) is not mistaken for a silent arm; sim time cannot be used,
+    as the simulator catches up after a stall far faster than status arrives.
     """
+
+    MAX_COUNTED_GAP_S = 0.02
 
     def __init__(self, first_status: lcmt_panda_status, timeout_s: float, period_s: float = 0.005):
         super().__init__()
         self.set_name("status_watchdog")
         self._timeout = timeout_s
         self._status = self.DeclareAbstractInputPort("status", AbstractValue.Make(lcmt_panda_status()))
-        initial = np.concatenate([[float(first_status.robot_utime), 0.0], first_status.joint_position,
-                                  first_status.joint_velocity])
+        initial = np.concatenate([[float(first_status.robot_utime), 0.0, time.monotonic()],
+                                  first_status.joint_position, first_status.joint_velocity])
         self._state = self.DeclareDiscreteState(BasicVector(initial))
         self._mode = self.DeclareDiscreteState(BasicVector([float(first_status.robot_mode)]))
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("position", 6, lambda c, o: o.SetFromVector(self._x(c)[2:8]),
+        self.DeclareVectorOutputPort("position", 6, lambda c, o: o.SetFromVector(self._x(c)[3:9]),
                                      prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("velocity", 6, lambda c, o: o.SetFromVector(self._x(c)[8:14]),
+        self.DeclareVectorOutputPort("velocity", 6, lambda c, o: o.SetFromVector(self._x(c)[9:15]),
                                      prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("fault", 1, self._calc_fault,
-                                     prerequisites_of_calc={self.xd_ticket(), self.time_ticket()})
+        self.DeclareVectorOutputPort("fault", 1, self._calc_fault, prerequisites_of_calc={self.xd_ticket()})
 
     def _x(self, context):
         return context.get_discrete_state(self._state).get_value()
@@ -106,14 +123,17 @@ class StatusWatchdog(LeafSystem):
     def _update(self, context, discrete_state):
         message = self._status.Eval(context)
         x = self._x(context).copy()
+        now = time.monotonic()
+        x[1] += min(now - x[2], self.MAX_COUNTED_GAP_S)
+        x[2] = now
         if message.num_joints == 6 and float(message.robot_utime) != x[0]:
-            x[0], x[1] = float(message.robot_utime), context.get_time()
-            x[2:8], x[8:14] = message.joint_position, message.joint_velocity
+            x[0], x[1] = float(message.robot_utime), 0.0
+            x[3:9], x[9:15] = message.joint_position, message.joint_velocity
             discrete_state.get_mutable_vector(self._mode).SetFromVector([float(message.robot_mode)])
         discrete_state.get_mutable_vector(self._state).SetFromVector(x)
 
     def _calc_fault(self, context, output):
-        age = context.get_time() - self._x(context)[1]
+        age = self._x(context)[1]
         mode = int(context.get_discrete_state(self._mode).get_value()[0])
         if age > self._timeout:
             output.SetFromVector([FAULT_STALE])
@@ -123,7 +143,7 @@ class StatusWatchdog(LeafSystem):
             output.SetFromVector([FAULT_NONE])
 
     def status_age(self, context) -> float:
-        return context.get_time() - self._x(context)[1]
+        return float(self._x(context)[1])
 
 
 class CommandEncoder(LeafSystem):

@@ -99,8 +99,8 @@ def _hardware_setup(scenario: LoadedScenario, problem):
     hw = scenario.spec.hardware
     settings = HardwareSettings(hw.lcm_url, hw.command_channel, hw.status_channel, hw.status_timeout_s,
                                 hw.startup_timeout_s)
+    first = wait_for_first_status(settings)
     lcm = open_lcm(hw.lcm_url)
-    first = wait_for_first_status(lcm, settings)
     q0 = np.asarray(first.joint_position, dtype=float)
     if not problem.world.config_free(q0):
         raise RminiUserError(f"the arm's measured pose {np.round(q0, 3).tolist()} is in collision (or within the "

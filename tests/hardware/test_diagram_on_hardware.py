@@ -1,0 +1,106 @@
+"""The diagram, the driver and the emulated arm as three processes (LCM on UDP multicast
+loopback, a pseudo-terminal): `rmini run --hardware` against the same diagram as in
+simulation, with the hardware station swapped in."""
+
+import csv
+import json
+import time
+
+import numpy as np
+import pytest
+
+from rmini_drake.hardware.harness import PYTHON, ManagedProcess, mode_is
+from rmini_drake.paths import REPO_ROOT
+
+SCENARIO = REPO_ROOT / "scenarios" / "hardware_benchmark.yaml"
+FAST_GUARD = ("--startup-guard", "0.2")
+SLACK = 0.1  # [s] scheduler noise allowance on reaction times
+STATUS_TIMEOUT = 0.1
+
+
+@pytest.fixture(scope="module")
+def start_joints():
+    from rmini_drake.scenario.loader import build_planning_problem, load_scenario
+    q = build_planning_problem(load_scenario(SCENARIO), parallelism=False).start_q
+    return ",".join(f"{v:.6f}" for v in q)
+
+
+def _diagram(procs, lcm_url, out, duration):
+    return procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", "run", str(SCENARIO), "--hardware",
+                                     "--lcm-url", lcm_url, "--duration", str(duration), "--output", str(out),
+                                     "--no-progress", "--no-replay"], "diagram"))
+
+
+def _rows(out):
+    rows = list(csv.DictReader((out / "timeseries.csv").open()))
+    t = np.array([float(r["time_s"]) for r in rows])
+    cmd = np.array([[float(r[f"q_cmd_{i}"]) for i in range(1, 7)] for r in rows])
+    meas = np.array([[float(r[f"q_meas_{i}"]) for i in range(1, 7)] for r in rows])
+    return t, cmd, meas
+
+
+def test_the_diagram_runs_a_cycle_of_the_benchmark_on_the_emulated_arm(procs, lcm_url, start_joints, tmp_path):
+    arm = procs.emulator(f"--initial-pose={start_joints}")
+    procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    out = tmp_path / "hw"
+    diagram = _diagram(procs, lcm_url, out, 12)
+    assert diagram.wait(timeout=90) == 0, diagram.stderr[-5:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["station_fault"] is None and not summary["collided"]
+    assert summary["legs_completed"] >= 1 and summary["legs_failed"] == 0
+    assert arm.wait_for_event(mode_is("tracking"), timeout=0.1) is not None
+    t, cmd, meas = _rows(out)
+    assert np.abs(cmd[-1] - cmd[0]).max() > 0.5  # it really moved...
+    assert np.abs(meas - cmd).max() < 0.25  # ...and the arm followed (first-order lag, LCM + serial latency)
+    assert np.allclose(meas[0], [float(v) for v in start_joints.split(",")], atol=1e-3)  # started from status
+
+
+def test_killing_the_driver_faults_the_diagram_within_its_threshold(procs, lcm_url, start_joints, tmp_path):
+    arm = procs.emulator(f"--initial-pose={start_joints}")
+    driver = procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    out = tmp_path / "hw"
+    diagram = _diagram(procs, lcm_url, out, 30)
+    assert arm.wait_for_event(mode_is("tracking"), timeout=30) is not None
+    time.sleep(1.0)
+    driver.kill()
+    assert diagram.wait(timeout=30) == 3  # a hardware fault ends the run with its own exit code
+    assert any("hardware fault" in line and "stale" in line for line in diagram.stderr), diagram.stderr[-3:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert "stale" in summary["station_fault"]
+    t, _, meas = _rows(out)
+    changed = np.flatnonzero(np.any(np.abs(np.diff(meas, axis=0)) > 1e-9, axis=1))
+    last_status = t[changed[-1] + 1] if len(changed) else t[0]
+    reaction = summary["duration_run_s"] - last_status
+    assert reaction <= STATUS_TIMEOUT + 0.02 + SLACK, f"faulted {reaction * 1e3:.0f} ms after the last status"
+
+
+def test_killing_the_diagram_makes_the_arm_hold_within_the_command_expiry(procs, lcm_url, start_joints, tmp_path):
+    arm = procs.emulator(f"--initial-pose={start_joints}")
+    procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    diagram = _diagram(procs, lcm_url, tmp_path / "hw", 30)
+    assert arm.wait_for_event(mode_is("tracking"), timeout=30) is not None
+    time.sleep(1.0)
+    killed = diagram.kill()
+    hold = arm.wait_for_event(mode_is("holding"), timeout=2.0, after=killed)
+    assert hold is not None
+    reaction = hold["t"] - killed
+    assert reaction <= 0.1 + 0.02 + SLACK, f"held {reaction * 1e3:.0f} ms after the diagram died"
+
+
+def test_hardware_without_a_hardware_block_is_a_one_line_error(tmp_path):
+    import subprocess
+    dynamic = REPO_ROOT / "scenarios" / "seed_dynamic_50.yaml"
+    result = subprocess.run([PYTHON, "-m", "rmini_drake.cli", "run", str(dynamic), "--hardware", "--output",
+                             str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "needs a 'hardware:' block" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_no_driver_is_a_clear_start_up_error(tmp_path, lcm_url):
+    import subprocess
+    scenario = tmp_path / "quick.yaml"
+    scenario.write_text(SCENARIO.read_text().replace("startup_timeout_s: 5.0", "startup_timeout_s: 0.5"))
+    result = subprocess.run([PYTHON, "-m", "rmini_drake.cli", "run", str(scenario), "--hardware", "--lcm-url", lcm_url,
+                             "--output", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "no status on RMINI_STATUS" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
