@@ -80,6 +80,7 @@ class ArmLink:
         self.last_status: Status | None = None
         self.last_status_at: float | None = None
         self.round_trip: float | None = None
+        self.sessions = 0  # INFO frames accepted: a new one means a new (or rebooted) arm session
         self.lost_reason = ""
         self._seq = 0
         self._sent: deque[SentCommand] = deque(maxlen=256)
@@ -157,6 +158,7 @@ class ArmLink:
             if isinstance(message, Info):
                 check_info(message, self.path)
                 self.info = message
+                self.sessions += 1
                 self._last_ack_seq = None
                 self._last_arm_time = None
             elif isinstance(message, Status):

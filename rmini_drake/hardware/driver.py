@@ -11,7 +11,8 @@ Like Drake's iiwa and Panda drivers it runs in its own process with its own Drak
   clamping, jump latch, expiry, velocity step limit) and sends one COMMAND frame: a
   target, HOLD, or RESET_FAULT;
 * the link's health (`ArmLink.faults`) forces HOLD when the port fails, the arm falls
-  silent or acknowledgements come too late, and shows in `robot_mode` (kOther);
+  silent or acknowledgements come too late, and shows in `robot_mode` (kOther); a lost
+  port is reopened every 0.5 s, and a new session (INFO) restarts the start-up guard;
 * diagnostics (fault bits, counters, rates) go out on the diag channel at 10 Hz.
 
 Start-up problems (port, baud, LCM URL, an arm that does not answer or speaks another
@@ -138,6 +139,7 @@ class Driver:
         self._lateness: deque[float] = deque(maxlen=int(config.rate))  # the last second of ticks
         self._stop = False
         self._reset_seq: int | None = None
+        self._session = link.sessions
         self._last_diag = self._last_lost_status = -1e9
         self._velocity = np.zeros(6)
         lcm.Subscribe(config.command_channel, self._on_command)
@@ -173,7 +175,12 @@ class Driver:
                     break
                 self._wait_for_serial(min(next_tick - now, LCM_POLL_PERIOD))
                 now = time.monotonic()
-                for status in self.link.poll(now):
+                statuses = self.link.poll(now)
+                if self.link.sessions != self._session:  # reconnected, or the arm rebooted
+                    if self._session:
+                        self.safety.restart_session()
+                    self._session = self.link.sessions
+                for status in statuses:
                     self._on_status(status, now)
                 self.lcm.HandleSubscriptions(0)
                 if now >= next_tick:

@@ -103,6 +103,12 @@ class SafetyFilter:
         if self.first_status_at is None:
             self.first_status_at = now
 
+    def restart_session(self) -> None:
+        """The arm (re)connected or rebooted: start the guard again and forget older commands."""
+        self.first_status_at = None
+        self._latest = None
+        self._last_target = None
+
     def on_reset_confirmed(self) -> None:
         """The arm acknowledged the RESET_FAULT command and reports no fault."""
         self._reset_sent_at = None

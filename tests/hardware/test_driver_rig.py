@@ -277,3 +277,25 @@ def test_a_stopped_driver_holds_the_arm_and_a_new_one_resynchronises(procs, lcm_
     peer.publish_reset(list(status.joint_position))
     assert peer.wait_for_status(mode(RobotMode.kIdle), timeout=2.0) is not None
     assert peer.wait_for_status(mode(RobotMode.kMove), timeout=2.0, command=q0) is not None
+
+
+def test_a_lost_port_is_reopened_and_the_new_session_starts_with_the_guard(procs, lcm_url, tmp_path):
+    """The cable is pulled and plugged back: the device path (a by-id style symlink) returns."""
+    from rmini_drake.hardware.harness import LcmPeer
+    port = tmp_path / "ttyRMINI"
+    first = procs.emulator()
+    port.symlink_to(first.path)
+    procs.driver(str(port), lcm_url, *FAST_GUARD)
+    peer = LcmPeer(lcm_url)
+    q0 = list(peer.wait_for_status(timeout=20.0).joint_position)
+    assert peer.wait_for_status(mode(RobotMode.kMove), timeout=3.0, command=q0) is not None
+    first.kill()
+    lost = peer.wait_for_diag(has_fault(DriverFault.LINK_LOST), timeout=2.0, command=q0)
+    assert lost is not None
+    second = procs.emulator()
+    port.unlink()
+    port.symlink_to(second.path)
+    back = peer.wait_for_diag(lambda d: d["link_up"] == 1 and d["link_losses"] >= 1, timeout=5.0, command=q0)
+    assert back is not None
+    assert peer.wait_for_status(mode(RobotMode.kMove), timeout=3.0, command=q0) is not None
+    assert peer.latest_diag()["rejected_startup"] > lost["rejected_startup"]  # the guard ran again

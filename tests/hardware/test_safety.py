@@ -126,3 +126,12 @@ def test_malformed_commands_are_counted_and_flagged(running):
     assert running.faults(1.0) & DriverFault.BAD_COMMAND
     running.offer_command(HOME, 1.0)
     assert not running.faults(1.0) & DriverFault.BAD_COMMAND
+
+
+def test_a_new_session_restarts_the_guard_and_forgets_old_commands(running):
+    running.offer_command(HOME + 0.01, 1.0)
+    running.restart_session()
+    assert running.decide(1.01).action is Action.HOLD
+    running.on_status(HOME, 0, 2.0)
+    assert running.offer_command(HOME + 0.01, 2.1) == "startup"
+    assert running.offer_command(HOME + 0.01, 2.6) is None
