@@ -140,7 +140,8 @@ class Driver:
         self._stop = False
         self._reset_seq: int | None = None
         self._session = link.sessions
-        self._last_diag = self._last_lost_status = -1e9
+        self._last_diag = self._last_status_published = -1e9
+        self._robot_utime = 0
         self._velocity = np.zeros(6)
         lcm.Subscribe(config.command_channel, self._on_command)
         lcm.Subscribe(config.reset_channel, self._on_reset)
@@ -232,9 +233,8 @@ class Driver:
                 self._reset_seq = seq
         if self._reset_seq is not None and not self.safety.faults(now) & DriverFault.RESET_PENDING:
             self._reset_seq = None  # confirmed or timed out
-        if link_faults and self.safety.measured is not None and now - self._last_lost_status >= 0.05:
-            self._last_lost_status = now
-            self._publish_status(now, None)  # keep telling the diagram that the arm is unreachable
+        if link_faults and self.safety.measured is not None and now - self._last_status_published >= 0.05:
+            self._publish_status(now, None)  # no STATUS for 50 ms: keep telling the diagram
         if now - self._last_diag >= 0.1:
             self._last_diag = now
             self._publish_diag(now)
@@ -248,19 +248,19 @@ class Driver:
         measured = self.safety.measured
         faults = self.fault_bits(now)
         desired = measured
-        robot_utime = 0
         unreachable = faults & (DriverFault.LINK_LOST | DriverFault.ARM_SILENT)
         velocity = np.zeros(6) if unreachable else self._velocity
         if status is not None:
-            robot_utime = self.link.arm_time_us(status)
+            self._robot_utime = self.link.arm_time_us(status)
             if status.flags & StatusFlag.ACK_VALID:
                 sent = self.link.acknowledged(status.ack_seq)
                 if sent is not None:
                     desired = sent.target
         self.lcm.Publish(self.config.status_channel, lcm_bridge.encode_status(
             utime=int(time.time() * 1e6), position=measured, velocity=velocity, position_desired=desired,
-            robot_mode=robot_mode(faults, self.safety.tracking), robot_utime=robot_utime,
+            robot_mode=robot_mode(faults, self.safety.tracking), robot_utime=self._robot_utime,
             success_rate=self.link.success_rate()))
+        self._last_status_published = now
 
     def diagnostics(self, now: float) -> dict:
         faults = self.fault_bits(now)

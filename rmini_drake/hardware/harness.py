@@ -14,6 +14,7 @@ from __future__ import annotations
 import itertools
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -36,9 +37,10 @@ def unique_lcm_url() -> str:
 
 def ensure_multicast_route() -> tuple[bool, str]:
     """(True, "") if udpm on loopback works, adding `224.0.0.0/4 dev lo` if needed and allowed."""
-    have = subprocess.run(["ip", "route", "show", "224.0.0.0/4"], capture_output=True, text=True)
-    if have.returncode == 0 and "224.0.0.0/4" not in have.stdout:
-        subprocess.run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], capture_output=True, text=True)
+    if shutil.which("ip"):
+        have = subprocess.run(["ip", "route", "show", "224.0.0.0/4"], capture_output=True, text=True)
+        if have.returncode == 0 and "224.0.0.0/4" not in have.stdout:
+            subprocess.run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], capture_output=True, text=True)
     try:
         lcm_bridge.open_lcm(unique_lcm_url(), probe_timeout=1.0)
     except Exception as error:  # RminiUserError naming the problem

@@ -60,12 +60,11 @@ def open_lcm(url: str, probe_timeout: float = 1.0):
     lcm = DrakeLcm(url)
     channel = f"RMINI_PROBE_{os.getpid()}"
     heard = []
-    subscription = lcm.Subscribe(channel, heard.append)
+    lcm.Subscribe(channel, heard.append)
     deadline = time.monotonic() + probe_timeout
     while not heard and time.monotonic() < deadline:
         lcm.Publish(channel, b"probe")
         lcm.HandleSubscriptions(50)
-    del subscription
     if not heard:
         raise RminiUserError(f"--lcm-url {url}: a probe message did not come back within {probe_timeout:g} s "
                              "(no multicast route? on one machine: ip route add 224.0.0.0/4 dev lo)")

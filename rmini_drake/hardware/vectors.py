@@ -144,6 +144,8 @@ def _reject_cases() -> list[dict]:
         "command_unknown_flag": ("arm", _reframe(_with_crc(bytes(bad_flags)))),
         "status_unknown_mode": ("host", _reframe(_with_crc(bytes(bad_mode)))),
         "oversize": ("arm", bytes([0x01] * 200) + b"\x00" + encode_frame(command)),
+        "longest_allowed_128_bytes": ("arm", bytes([0x01] * 128) + b"\x00"),
+        "one_byte_too_long_129": ("arm", bytes([0x01] * 129) + b"\x00"),
         "empty_frames_are_ignored": ("arm", b"\x00\x00" + encode_frame(command)),
         "garbage_then_frame": ("arm", b"\x17\x42\x99" + b"\x00" + encode_frame(command)),
         "delimiter_lost_merges_two_frames": ("arm", encode_frame(command)[:-1] + encode_frame(command)),
