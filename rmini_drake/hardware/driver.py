@@ -6,7 +6,8 @@ Like Drake's iiwa and Panda drivers it runs in its own process with its own Drak
 
 * a STATUS from the arm is published on the status channel as soon as it arrives;
 * LCM is polled every millisecond (pydrake's subscriptions queue one message only); each
-  command is validated on arrival, and each period the driver takes the *latest* one
+  command is validated on arrival (a repeated non-zero `utime` is a republished old
+  command: it does not count as fresh), and each period the driver takes the *latest* one
   (older ones are superseded), runs it through the `SafetyFilter` (start-up guard,
   clamping, jump latch, expiry, velocity step limit) and sends one COMMAND frame: a
   target, HOLD, or RESET_FAULT;
@@ -140,6 +141,7 @@ class Driver:
         self._stop = False
         self._reset_seq: int | None = None
         self._session = link.sessions
+        self._last_command_utime = 0
         self._last_diag = self._last_status_published = -1e9
         self._robot_utime = 0
         self._velocity = np.zeros(6)
@@ -149,18 +151,24 @@ class Driver:
     # -- LCM callbacks (run inside HandleSubscriptions, in this process's loop) -------------------
 
     def _on_command(self, data: bytes) -> None:
-        positions, problem = lcm_bridge.decode_command(data)
-        if problem:
-            self.safety.reject_malformed(problem)
-        else:
-            self.safety.offer_command(positions, time.monotonic())
+        command = lcm_bridge.decode_command(data)
+        if command.problem:
+            self.safety.reject_malformed(command.problem)
+            return
+        if command.utime and command.utime == self._last_command_utime:
+            # LcmPublisherSystem republishes its last message every period; a diagram that has
+            # nothing new keeps utime still (as the hardware station does while faulted).
+            self.safety.counters.commands_repeated += 1
+            return
+        self._last_command_utime = command.utime
+        self.safety.offer_command(command.positions, time.monotonic())
 
     def _on_reset(self, data: bytes) -> None:
-        positions, problem = lcm_bridge.decode_command(data)
-        if problem:
+        command = lcm_bridge.decode_command(data)
+        if command.problem:
             self.safety.counters.resets_rejected += 1
             return
-        self.safety.offer_reset(positions, time.monotonic())
+        self.safety.offer_reset(command.positions, time.monotonic())
 
     # -- the loop ---------------------------------------------------------------------------------
 

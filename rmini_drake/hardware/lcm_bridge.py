@@ -13,6 +13,7 @@ import ipaddress
 import math
 import os
 import time
+from typing import NamedTuple
 from urllib.parse import parse_qs, urlsplit
 
 from drake import lcmt_drake_signal, lcmt_panda_command, lcmt_panda_status
@@ -71,24 +72,35 @@ def open_lcm(url: str, probe_timeout: float = 1.0):
     return lcm
 
 
-def decode_command(data: bytes):
-    """(positions, None) for a usable lcmt_panda_command, or (None, rejection counter suffix)."""
+class DecodedCommand(NamedTuple):
+    positions: list[float] | None  # None when the command cannot be used
+    problem: str | None  # the rejection counter suffix: joint_count, control_mode, non_finite, malformed
+    utime: int = 0
+
+
+def decode_command(data: bytes) -> DecodedCommand:
+    """The positions of a usable lcmt_panda_command, or the reason it cannot be used (never raises)."""
     try:
         message = lcmt_panda_command.decode(data)
     except Exception:  # a foreign message type or truncated bytes
-        return None, "malformed"
+        return DecodedCommand(None, "malformed")
     if message.num_joint_position != NUM_JOINTS or len(message.joint_position) != NUM_JOINTS:
-        return None, "joint_count"
+        return DecodedCommand(None, "joint_count", message.utime)
     if message.control_mode_expected not in (0, lcmt_panda_status.CONTROL_MODE_POSITION):
-        return None, "control_mode"
+        return DecodedCommand(None, "control_mode", message.utime)
     positions = [float(v) for v in message.joint_position]
     if not all(math.isfinite(v) for v in positions):
-        return None, "non_finite"
-    return positions, None
+        return DecodedCommand(None, "non_finite", message.utime)
+    return DecodedCommand(positions, None, message.utime)
 
 
-def encode_command(positions, utime: int = 0) -> bytes:
-    """An lcmt_panda_command for position control (what PandaCommandSender publishes)."""
+def encode_command(positions, utime: int | None = None) -> bytes:
+    """An lcmt_panda_command for position control (what PandaCommandSender publishes).
+
+    `utime` defaults to this machine's monotonic clock in µs, so every call is a new command
+    (the driver takes a repeated non-zero utime for a republished, stale one)."""
+    if utime is None:
+        utime = time.monotonic_ns() // 1000
     message = lcmt_panda_command()
     message.utime = int(utime)
     message.num_joint_position = len(positions)

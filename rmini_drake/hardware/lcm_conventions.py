@@ -6,6 +6,8 @@ This is the contract with the Drake diagram (the HardwareStation): it subscribes
 * RMINI_COMMAND  `drake.lcmt_panda_command`: `num_joint_position = 6`, `joint_position` [rad],
   `control_mode_expected` 0 or CONTROL_MODE_POSITION (1); velocity/torque fields ignored.
   `PandaCommandSender(num_joints=6, control_mode=PandaControlMode.kPosition)` produces it.
+  A message whose non-zero `utime` equals the previous one's is a republished old command
+  and does not refresh the command expiry (utime 0: every message counts as new).
 * RMINI_STATUS   `drake.lcmt_panda_status`: `joint_position` (measured or, encoderless,
   estimated), `joint_velocity`, `joint_position_desired` (the last target the arm
   acknowledged), `robot_mode` (below), `robot_utime` (the arm's clock, µs),
@@ -86,6 +88,7 @@ DIAG_FIELDS = (
     "arm_rx_rejected", "tx_frames", "tx_dropped", "link_losses",
     "commands_received", "commands_accepted", "rejected_startup", "rejected_faulted", "rejected_jump",
     "rejected_joint_count", "rejected_control_mode", "rejected_non_finite", "rejected_malformed",
-    "commands_clamped", "commands_expired", "resets_accepted", "resets_rejected", "resets_failed",
+    "commands_repeated", "commands_clamped", "commands_expired",
+    "resets_accepted", "resets_rejected", "resets_failed",
     "loop_overruns", "tick_late_max_ms",
 )

@@ -58,6 +58,7 @@ class SafetyCounters:
     rejected_control_mode: int = 0
     rejected_non_finite: int = 0
     rejected_malformed: int = 0
+    commands_repeated: int = 0  # republished with the same utime: not fresh
     commands_clamped: int = 0
     commands_expired: int = 0
     resets_accepted: int = 0

@@ -50,7 +50,8 @@ def test_tracks_commands_and_publishes_status_at_the_loop_rate(make_rig, descrip
     diags = [d for t, d in rig.peer.diags if t > time.monotonic() - 1.0]
     assert np.median([d["loop_rate_hz"] for d in diags]) >= 90
     assert np.median([d["status_rate_hz"] for d in diags]) >= 85
-    assert diags[-1]["command_success_rate"] >= 0.9 and diags[-1]["frames_rejected"] == 0
+    assert diags[-1]["command_success_rate"] >= 0.9
+    assert diags[-1]["frames_rejected"] <= 1  # at most the partial frame in flight when the port opened
     speeds = [abs(s.message.joint_velocity[0]) for s in rig.peer.statuses]
     assert max(speeds) <= description.velocity_limits[0] + 1e-6
 
@@ -217,6 +218,23 @@ def test_link_delays_beyond_the_expiry_make_the_driver_hold_and_report_a_slow_li
     assert moved <= description.velocity_limits[0] * (0.1 + 0.05) + 2e-3, f"moved {moved:.3f} rad"
     last = rig.emulator.events()[-1] if rig.emulator.events()[-1]["event"] == "mode" else None
     assert last is None or last["mode"] == "holding"
+
+
+def test_a_republished_command_with_the_same_utime_is_not_fresh_and_the_arm_holds(make_rig):
+    """LcmPublisherSystem republishes its last message; a diagram with nothing new keeps utime still."""
+    rig = make_rig(driver_args=FAST_GUARD)
+    time.sleep(0.2)
+    rig.peer.stream(offset(rig.q0, 0, 0.02), 0.3)
+    stale = lcm_bridge.encode_command(offset(rig.q0, 0, 0.02), utime=123456789)
+    started = time.monotonic()
+    while time.monotonic() - started < 0.6:
+        rig.peer.publish_raw(stale)
+        rig.peer.pump(0.01)
+    assert usual_mode(rig.peer, 0.3) == RobotMode.kIdle
+    diag = rig.peer.latest_diag()
+    assert int(diag["fault_bits"]) & DriverFault.COMMAND_STALE and diag["commands_repeated"] >= 30
+    hold = rig.emulator.wait_for_event(mode_is("holding"), timeout=1.0, after=started)
+    assert hold is not None and hold["t"] - started <= 0.1 + 0.02 + SLACK
 
 
 def test_a_paused_peer_holds_the_arm_and_tracking_resumes_without_a_reset(make_rig):

@@ -28,9 +28,11 @@ def test_the_default_url_is_accepted():
     assert lcm_bridge.validate_lcm_url("udpm://239.255.76.67:7667?ttl=0")
 
 
-def test_a_position_command_decodes():
-    positions, problem = lcm_bridge.decode_command(lcm_bridge.encode_command([0.1] * 6))
-    assert problem is None and positions == [0.1] * 6
+def test_a_position_command_decodes_with_its_utime():
+    command = lcm_bridge.decode_command(lcm_bridge.encode_command([0.1] * 6, utime=42))
+    assert command == ([0.1] * 6, None, 42)
+    first, second = (lcm_bridge.decode_command(lcm_bridge.encode_command([0.1] * 6)).utime for _ in range(2))
+    assert 0 < first < second  # by default each encoded command is a new one
 
 
 def _command(n=6, mode=1, value=0.0):
@@ -49,7 +51,8 @@ def _command(n=6, mode=1, value=0.0):
     (b"not an lcm message", "malformed"),
 ])
 def test_unusable_commands_name_their_rejection_counter(data, reason):
-    assert lcm_bridge.decode_command(data) == (None, reason)
+    command = lcm_bridge.decode_command(data)
+    assert (command.positions, command.problem) == (None, reason)
 
 
 def test_status_and_diag_round_trip():
@@ -95,9 +98,9 @@ def test_drakes_panda_command_sender_output_is_accepted():
     diagram.get_input_port(0).FixValue(context, q)
     diagram.ForcedPublish(context)
     lcm.HandleSubscriptions(10)
-    positions, problem = lcm_bridge.decode_command(received[-1])
-    assert problem is None
-    np.testing.assert_allclose(positions, q)
+    command = lcm_bridge.decode_command(received[-1])
+    assert command.problem is None
+    np.testing.assert_allclose(command.positions, q)
 
 
 def test_drakes_panda_status_receiver_reads_the_driver_status():
