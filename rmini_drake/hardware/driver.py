@@ -144,6 +144,7 @@ class Driver:
         self._last_command_utime = 0
         self._last_diag = self._last_status_published = -1e9
         self._robot_utime = 0
+        self._link_faults = 0
         self._velocity = np.zeros(6)
         lcm.Subscribe(config.command_channel, self._on_command)
         lcm.Subscribe(config.reset_channel, self._on_reset)
@@ -241,8 +242,11 @@ class Driver:
                 self._reset_seq = seq
         if self._reset_seq is not None and not self.safety.faults(now) & DriverFault.RESET_PENDING:
             self._reset_seq = None  # confirmed or timed out
-        if link_faults and self.safety.measured is not None and now - self._last_status_published >= 0.05:
-            self._publish_status(now, None)  # no STATUS for 50 ms: keep telling the diagram
+        news = link_faults & ~self._link_faults  # a link fault that just appeared: say so at once
+        self._link_faults = link_faults
+        if link_faults and self.safety.measured is not None and (
+                news or now - self._last_status_published >= 0.05):
+            self._publish_status(now, None)  # and while no STATUS arrives, every 50 ms
         if now - self._last_diag >= 0.1:
             self._last_diag = now
             self._publish_diag(now)

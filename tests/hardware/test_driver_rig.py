@@ -174,7 +174,11 @@ def test_a_closed_pty_is_reported_as_link_lost_while_status_keeps_flowing(make_r
     rig = make_rig(emulator_args=("--disconnect-after", "1.5"), driver_args=FAST_GUARD)
     diag = rig.peer.wait_for_diag(has_fault(DriverFault.LINK_LOST), timeout=5.0, command=rig.q0)
     assert diag is not None and diag["link_losses"] >= 1 and diag["link_up"] == 0
-    assert rig.emulator.wait_for_event(lambda e: e["event"] == "disconnect", timeout=1.0) is not None
+    unplugged = rig.emulator.wait_for_event(lambda e: e["event"] == "disconnect", timeout=1.0)
+    assert unplugged is not None
+    told = [s.t for s in rig.peer.statuses
+            if s.t > unplugged["t"] and s.message.robot_mode == RobotMode.kOther]
+    assert told and told[0] - unplugged["t"] <= 0.02 + SLACK, f"kOther after {told[0] - unplugged['t']:.3f} s"
     before = len(rig.peer.statuses)
     rig.peer.stream(rig.q0, 0.5)
     assert len(rig.peer.statuses) - before >= 5  # the diagram keeps hearing that the arm is gone
