@@ -10,3 +10,12 @@ REPO = Path(__file__).resolve().parent.parent
 def run_rmini(*args, timeout=600):
     return subprocess.run([sys.executable, "-m", "rmini_drake.cli", *map(str, args)], capture_output=True,
                           text=True, timeout=timeout, cwd=REPO)
+
+
+def assert_one_line_error(result, *fragments):
+    """Exit code 2, one line on stderr containing every fragment, no traceback."""
+    assert result.returncode == 2, result.stdout + result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], lines[0]

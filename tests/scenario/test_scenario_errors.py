@@ -1,7 +1,7 @@
 """Every kind of bad scenario input: one line naming file, key and problem; exit code 2."""
 
 import pytest
-from helpers import REPO, run_rmini
+from helpers import REPO, assert_one_line_error, run_rmini
 
 BENCHMARK = (REPO / "scenarios" / "seed_benchmark.yaml").read_text()
 
@@ -10,15 +10,6 @@ def _write(tmp_path, text, name="bad.yaml"):
     path = tmp_path / name
     path.write_text(text)
     return path
-
-
-def _assert_one_line_error(result, *fragments):
-    assert result.returncode == 2, result.stdout + result.stderr
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert "Traceback" not in result.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], lines[0]
 
 
 @pytest.mark.parametrize("edit, fragments", [
@@ -52,12 +43,12 @@ def test_bad_scenario_is_a_one_line_error(tmp_path, edit, fragments):
     path = _write(tmp_path, edit(BENCHMARK))
     result = run_rmini("bench", path, "--queries", "1", "--planners", "RRTConnect", "--no-progress",
                        "--output", tmp_path / "out")
-    _assert_one_line_error(result, *fragments)
+    assert_one_line_error(result, *fragments)
     assert not (tmp_path / "out" / "summary.md").exists()
 
 
 def test_missing_scenario_file(tmp_path):
-    _assert_one_line_error(run_rmini("bench", tmp_path / "nope.yaml"), "nope.yaml", "file not found")
+    assert_one_line_error(run_rmini("bench", tmp_path / "nope.yaml"), "nope.yaml", "file not found")
 
 
 @pytest.mark.parametrize("args, fragment", [
@@ -66,4 +57,4 @@ def test_missing_scenario_file(tmp_path):
     (["--queries", "0"], "--queries must be positive"),
 ])
 def test_bad_bench_arguments(tmp_path, args, fragment):
-    _assert_one_line_error(run_rmini("bench", REPO / "scenarios" / "seed_benchmark.yaml", *args), fragment)
+    assert_one_line_error(run_rmini("bench", REPO / "scenarios" / "seed_benchmark.yaml", *args), fragment)

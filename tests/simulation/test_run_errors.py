@@ -1,7 +1,7 @@
 """Bad scenario input for `rmini run`: one line naming file, key and problem; exit code 2."""
 
 import pytest
-from helpers import REPO, run_rmini
+from helpers import REPO, assert_one_line_error, run_rmini
 
 DYNAMIC = (REPO / "scenarios" / "seed_dynamic_50.yaml").read_text()
 
@@ -29,11 +29,7 @@ def test_bad_dynamic_scenario_is_a_one_line_error(tmp_path, edit, fragments):
     path = tmp_path / "bad.yaml"
     path.write_text(edit(DYNAMIC))
     result = run_rmini("run", path, "--duration", "1", "--output", tmp_path / "out", "--no-progress")
-    assert result.returncode == 2, result.stdout + result.stderr
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
-    for fragment in ["bad.yaml", *fragments]:
-        assert fragment in lines[0], lines[0]
+    assert_one_line_error(result, "bad.yaml", *fragments)
     assert not (tmp_path / "out").exists()
 
 
@@ -43,4 +39,4 @@ def test_bad_dynamic_scenario_is_a_one_line_error(tmp_path, edit, fragments):
 ])
 def test_bad_run_arguments(tmp_path, args, fragment):
     result = run_rmini("run", REPO / "scenarios" / "seed_dynamic_50.yaml", *args, "--output", tmp_path / "o")
-    assert result.returncode == 2 and fragment in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert_one_line_error(result, fragment)
