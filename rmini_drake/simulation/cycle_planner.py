@@ -119,10 +119,12 @@ class CycleSpacePlanner(LeafSystem):
         initial = CycleState(command=JointCommandTrajectory.hold(q_initial, 0.0), leg_end_s=0.0,
                              next_target=first_target % len(self._targets), leg_active=False)
         self._state_index = self.DeclareAbstractState(AbstractValue.Make(initial))
+        # Outputs depend on the abstract state only: declaring that lets Drake's cache serve
+        # every later evaluation in a step instead of calling back into Python.
         self.DeclareAbstractOutputPort("command_trajectory",
                                        lambda: AbstractValue.Make(JointCommandTrajectory.hold(q_initial, 0.0)),
-                                       self._calc_command)
-        self.DeclareVectorOutputPort("cycle_status", 4, self._calc_status)
+                                       self._calc_command, prerequisites_of_calc={self.xa_ticket()})
+        self.DeclareVectorOutputPort("cycle_status", 4, self._calc_status, prerequisites_of_calc={self.xa_ticket()})
         self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
 
     def cycle_state(self, context) -> CycleState:
@@ -201,7 +203,10 @@ class CommandFollower(LeafSystem):
         self.set_name("command_follower")
         self._trajectory = self.DeclareAbstractInputPort(
             "command_trajectory", AbstractValue.Make(JointCommandTrajectory.hold(np.zeros(6), 0.0)))
-        self.DeclareVectorOutputPort("position_command", 6, self._calc)
+        # A function of time and the input only (not of the plant's state): evaluated once per step.
+        self.DeclareVectorOutputPort("position_command", 6, self._calc,
+                                     prerequisites_of_calc={self.time_ticket(),
+                                                            self._trajectory.ticket()})
 
     def _calc(self, context, output):
         output.SetFromVector(self._trajectory.Eval(context).value(context.get_time()))

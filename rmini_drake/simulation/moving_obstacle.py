@@ -34,8 +34,10 @@ class MovingObstacle(LeafSystem):
         self.set_name(f"moving_obstacle_{name}")
         self._motion = motion
         self._frame_id = frame_id
-        self.DeclareAbstractOutputPort("geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self._calc_pose)
-        self.DeclareVectorOutputPort("state", STATE_SIZE, self._calc_state)
+        # Functions of time only: declared so, Drake's cache serves repeated evaluations.
+        self.DeclareAbstractOutputPort("geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self._calc_pose,
+                                       prerequisites_of_calc={self.time_ticket()})
+        self.DeclareVectorOutputPort("state", STATE_SIZE, self._calc_state, prerequisites_of_calc={self.time_ticket()})
 
     def _calc_pose(self, context, output):
         sample = self._motion.sample(context.get_time())
