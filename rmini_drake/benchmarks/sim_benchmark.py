@@ -1,6 +1,7 @@
 """Simulation benchmark: real-time factor of a scenario run, and where the wall time goes.
 
-The run is profiled (cProfile), and the profile's cumulative times are attributed to
+The real-time factor is that of a plain run; a second, profiled run (cProfile) of the
+same deterministic scenario attributes its cumulative times to
 the parts of the diagram: leg planning, time parameterisation, the collision monitor,
 the Python systems evaluated every step, writing outputs; the rest of the simulator's
 time is Drake's C++ (plant, SceneGraph, loggers, meshcat). As a baseline in the same run,
@@ -71,25 +72,29 @@ def run_sim_benchmark(scenario: LoadedScenario, seed: int, stop_on_collision: bo
         scenario = dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, stop_on_first_collision=False))
     profiler = cProfile.Profile()
     with tempfile.TemporaryDirectory(prefix="rmini_bench_sim_") as tmp:
+        # The real-time factor comes from a plain run; a second, profiled run (cProfile slows
+        # Python code) says where the time goes. Runs are deterministic (fixed latency).
         began = time.perf_counter()
-        profiler.enable()
-        summary = simulate(scenario, seed, Path(tmp) / "run", progress=False)
-        profiler.disable()
+        summary = simulate(scenario, seed, Path(tmp) / "plain", progress=False)
         wall = time.perf_counter() - began
+        profiled_began = time.perf_counter()
+        profiler.enable()
+        simulate(scenario, seed, Path(tmp) / "profiled", progress=False)
+        profiler.disable()
+        profiled_wall = time.perf_counter() - profiled_began
     stats = pstats.Stats(profiler)
     parts: dict[str, float] = {}
     for label, suffix, name in PARTS:
         parts[label] = parts.get(label, 0.0) + _cumulative(stats, suffix, name)
-    simulate_s = summary.wall_time_breakdown_s["simulate"]
-    in_sim = sum(v for k, v in parts.items() if not k.startswith(("writing", "set-up")))
-    parts["Drake C++ (plant, SceneGraph, loggers, meshcat) and the rest"] = max(0.0, simulate_s - in_sim)
+    in_profile = sum(parts.values())
+    parts["Drake C++ (plant, SceneGraph, loggers, meshcat) and the rest"] = max(0.0, profiled_wall - in_profile)
     from rmini_drake.scenario.loader import build_planning_problem
     baseline = station_baseline_s(scenario, summary.duration_run_s, build_planning_problem(scenario).start_q)
     report = {"scenario": scenario.spec.name, "seed": seed, "stop_on_first_collision": stop_on_collision,
               "simulated_s": summary.duration_run_s, "wall_s": wall, "real_time_factor": summary.duration_run_s / wall,
               "legs_completed": summary.legs_completed, "legs_failed": summary.legs_failed,
               "collided": summary.collided, "time_to_first_collision_s": summary.time_to_first_collision_s,
-              "parts_s": parts, "station_baseline_s": baseline,
+              "profiled_wall_s": profiled_wall, "parts_profiled_s": parts, "station_baseline_s": baseline,
               "ratio_full_over_station": wall / baseline if baseline > 0 else None,
               "note": "times under cProfile, which adds overhead to Python code (most to small, frequent calls)"}
     output.mkdir(parents=True, exist_ok=True)
@@ -103,9 +108,10 @@ def format_report(report: dict) -> str:
              f"{report['real_time_factor']:.1f}x real time"
              + ("" if report["stop_on_first_collision"] else " (collisions do not stop the run)"),
              f"  legs completed {report['legs_completed']}, failed {report['legs_failed']}", "",
-             f"  {'where the time goes':60s} {'s':>8s} {'share':>7s}"]
-    for label, seconds in sorted(report["parts_s"].items(), key=lambda kv: -kv[1]):
-        lines.append(f"  {label:60s} {seconds:8.2f} {100 * seconds / report['wall_s']:6.1f}%")
+             f"  where the time goes (a second run under cProfile: {report['profiled_wall_s']:.1f} s)",
+             f"  {'':60s} {'s':>8s} {'share':>7s}"]
+    for label, seconds in sorted(report["parts_profiled_s"].items(), key=lambda kv: -kv[1]):
+        lines.append(f"  {label:60s} {seconds:8.2f} {100 * seconds / report['profiled_wall_s']:6.1f}%")
     lines += ["", f"  baseline, same run: the bare station (plant + PD) for the same {report['simulated_s']:.0f} s: "
                   f"{report['station_baseline_s']:.2f} s; full diagram / station = "
                   f"{report['ratio_full_over_station']:.1f}x", f"  ({report['note']})"]
