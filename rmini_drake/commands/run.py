@@ -86,8 +86,8 @@ def run(args) -> int:
     if args.lcm_url is not None:
         if scenario.spec.hardware is None:
             raise RminiUserError(f"{args.scenario}: --lcm-url needs a 'hardware:' block in the scenario")
-        if not args.lcm_url.startswith(("udpm://", "memq://")):
-            raise RminiUserError(f"--lcm-url: unknown LCM URL {args.lcm_url!r} (expected udpm://... or memq://)")
+        from rmini_drake.hardware.lcm_bridge import validate_lcm_url
+        validate_lcm_url(args.lcm_url)
         hardware = dataclasses.replace(scenario.spec.hardware, lcm_url=args.lcm_url)
         scenario = dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, hardware=hardware))
     meshcat = None

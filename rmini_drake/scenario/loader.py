@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from rmini_drake.errors import RminiUserError, located
+from rmini_drake.hardware.lcm_bridge import validate_lcm_url
 from rmini_drake.newton_ik import NewtonIk
 from rmini_drake.paths import REPO_ROOT
 from rmini_drake.planning.joint_space import PlannerSettings
@@ -203,8 +204,10 @@ def _validate_run_settings(source: str, spec: Scenario) -> None:
                       "must be at most 0.01 s (the collision metric's resolution)")
     if spec.hardware is not None:
         hw = spec.hardware
-        if not hw.lcm_url.startswith(("udpm://", "memq://")):
-            raise located(source, "hardware.lcm_url", f"unknown LCM URL {hw.lcm_url!r} (expected udpm://... or memq://)")
+        try:
+            validate_lcm_url(hw.lcm_url)  # the driver's own check: the two ends accept the same URLs
+        except RminiUserError as error:
+            raise located(source, "hardware.lcm_url", str(error).replace("--lcm-url ", "", 1)) from None
         for field_name in ("status_timeout_s", "startup_timeout_s"):
             if getattr(hw, field_name) <= 0:
                 raise located(source, f"hardware.{field_name}", f"must be positive, got {getattr(hw, field_name)}")

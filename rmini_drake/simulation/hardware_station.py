@@ -33,6 +33,7 @@ from pydrake.systems.lcm import LcmInterfaceSystem, LcmPublisherSystem, LcmSubsc
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from rmini_drake.arm_model import add_r_mini
+from rmini_drake.hardware import lcm_bridge
 from rmini_drake.errors import RminiUserError
 from rmini_drake.simulation.sim_station import StationHandles, add_scene_illustration
 
@@ -51,10 +52,9 @@ class HardwareSettings:
 
 
 def open_lcm(url: str) -> DrakeLcm:
-    try:
-        return DrakeLcm(url)
-    except (RuntimeError, SystemExit) as error:
-        raise RminiUserError(f"hardware.lcm_url: cannot open LCM at {url!r} ({error})") from None
+    """The diagram's LCM: the driver's URL check, but no probe (a probe's Python subscription
+    on this instance would be pumped inside AdvanceTo, which crashes drake 1.58)."""
+    return DrakeLcm(lcm_bridge.validate_lcm_url(url))
 
 
 def wait_for_first_status(settings: HardwareSettings) -> lcmt_panda_status:
@@ -63,7 +63,7 @@ def wait_for_first_status(settings: HardwareSettings) -> lcmt_panda_status:
     Uses an LCM instance of its own: a Python subscription on the diagram's instance would
     be pumped inside AdvanceTo, which crashes drake 1.58 (DESIGN §3b).
     """
-    lcm = open_lcm(settings.lcm_url)
+    lcm = lcm_bridge.open_lcm(settings.lcm_url)  # checks that LCM here delivers at all (route)
     received = []
     lcm.Subscribe(settings.status_channel, lambda data: received.append(lcmt_panda_status.decode(data)))
     deadline = time.monotonic() + settings.startup_timeout_s
