@@ -119,7 +119,6 @@ class PlanningWorld:
             self_collision_padding=settings.margin,
             implicit_context_parallelism=Parallelism.Max() if settings.parallelism else Parallelism(1),
         )
-        self._template = self.full_configuration(np.zeros(6))
 
     def _add_obstacle_body(self, plant, obstacle: PlacedObstacle):
         instance = plant.AddModelInstance(obstacle.name)
@@ -135,7 +134,7 @@ class PlanningWorld:
         obstacle_positions: one xyz (or None for 'absent') per moving obstacle; obstacles
         keep the identity orientation (cylinders stand upright).
         """
-        q = np.zeros(self.num_positions) if not hasattr(self, "_template") else self._template.copy()
+        q = np.zeros(self.num_positions)  # every entry is set below: arm joints, then each obstacle
         q[self.arm_indices] = q_arm
         for k, start in enumerate(self.obstacle_starts):
             position = None if obstacle_positions is None else obstacle_positions[k]

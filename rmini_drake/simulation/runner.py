@@ -242,6 +242,4 @@ def _json_default(value):
         return value.item()
     if isinstance(value, np.ndarray):
         return value.tolist()
-    if isinstance(value, float) and not np.isfinite(value):
-        return None
     raise TypeError(f"not JSON serialisable: {type(value)}")
