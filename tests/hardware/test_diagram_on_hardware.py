@@ -31,6 +31,11 @@ def _diagram(procs, lcm_url, out, duration):
                                      "--no-progress", "--no-replay"], "diagram"))
 
 
+def _current_mode(arm):
+    modes = [e["mode"] for e in arm.events() if e.get("event") == "mode"]
+    return modes[-1] if modes else None
+
+
 def _rows(out):
     rows = list(csv.DictReader((out / "timeseries.csv").open()))
     t = np.array([float(r["time_s"]) for r in rows])
@@ -80,6 +85,12 @@ def test_killing_the_diagram_makes_the_arm_hold_within_the_command_expiry(procs,
     diagram = _diagram(procs, lcm_url, tmp_path / "hw", 30)
     assert arm.wait_for_event(mode_is("tracking"), timeout=30) is not None
     time.sleep(1.0)
+    # Kill while the diagram is streaming: during a long plan it sends nothing and the arm
+    # is already holding, so there would be no hold *after* the kill to time.
+    deadline = time.monotonic() + 20
+    while _current_mode(arm) != "tracking" and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert _current_mode(arm) == "tracking"
     killed = diagram.kill()
     hold = arm.wait_for_event(mode_is("holding"), timeout=2.0, after=killed)
     assert hold is not None
@@ -104,3 +115,13 @@ def test_no_driver_is_a_clear_start_up_error(tmp_path, lcm_url):
                              "--output", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and "no status on RMINI_STATUS" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_an_lcm_url_the_driver_cannot_use_is_a_located_error(tmp_path):
+    import subprocess
+    scenario = tmp_path / "memq.yaml"
+    scenario.write_text(SCENARIO.read_text().replace("lcm_url: udpm://239.255.76.67:7667?ttl=0", "lcm_url: memq://"))
+    result = subprocess.run([PYTHON, "-m", "rmini_drake.cli", "run", str(scenario), "--hardware", "--output",
+                             str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and "memq.yaml: hardware.lcm_url" in result.stderr
+    assert "only inside one process" in result.stderr and len(result.stderr.strip().splitlines()) == 1
