@@ -1,4 +1,4 @@
-"""The r_mini description (models/r_mini.yaml) as typed, validated data.
+"""The r_mini description (rmini_drake/models/r_mini.yaml) as typed, validated data.
 
 This is the one source of truth for the robot: the DH table, joint limits, link masses and
 shapes, named configurations. The URDF is generated from it (`urdf_generator`), and the

@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
+from rmini_drake.model_facts import solve_eq41_poses
 from rmini_drake.paper import BENCHMARK_BOX_POSE, BENCHMARK_BOX_SIZE
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
-from rmini_drake.model_facts import solve_eq41_poses
 from rmini_drake.poses import pose_from_paper_form
-from rmini_drake.shapes import ShapeSpec
+from rmini_drake.scene.shapes import ShapeSpec
 
 
 @pytest.fixture(scope="module")

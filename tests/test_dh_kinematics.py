@@ -1,8 +1,7 @@
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 
-from rmini_drake.dh_kinematics import (dh_forward_kinematics, dh_tool_pose_paper_form,
-                                       quaternion_xyzw_from_matrix)
+from rmini_drake.dh_kinematics import dh_forward_kinematics, dh_tool_pose_paper_form, quaternion_xyzw_from_matrix
 
 
 def test_dh_fk_matches_multibodyplant_at_1000_random_configurations(description, kinematics, rng):

@@ -6,7 +6,7 @@ from rmini_drake.urdf_generator import generate_urdf, link_inertia
 
 def test_committed_urdf_matches_the_generator(description):
     assert ROBOT_URDF.read_text() == generate_urdf(description), (
-        "models/r_mini.urdf is out of date: run `rmini model generate`")
+        "rmini_drake/models/r_mini.urdf is out of date: run `rmini model generate`")
 
 
 def test_generator_is_deterministic(description):

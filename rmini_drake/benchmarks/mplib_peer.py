@@ -1,9 +1,11 @@
-"""The mplib peer, host side: hands the benchmark's queries to mplib_peer_runner.py.
+"""The mplib peer, host side: hands the benchmark's queries to tools/mplib_peer_runner.py.
 
 mplib 0.2.1 pins numpy < 2, which clashes with our environment, so it lives in its own
 virtual environment (`make peer-env` creates `.venv-mplib`) and runs as a subprocess
 that imports nothing of ours. It plans the same joint-space query (our IK solutions of
 the scenario's poses) on the same URDF and boxes, with its own FCL collision checking.
+The runner and its environment are a source checkout's (`tools/`, `.venv-mplib`), not
+the installed package's: `rmini bench --peer mplib` runs from the repository root.
 """
 
 from __future__ import annotations
@@ -16,20 +18,22 @@ from pathlib import Path
 import numpy as np
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.paths import REPO_ROOT
 from rmini_drake.poses import pose_to_paper_form
 from rmini_drake.scenario.loader import PlanningProblem
-from rmini_drake.shapes import FLOOR_SIZE
+from rmini_drake.scene.shapes import FLOOR_SIZE
 
-PEER_PYTHON = REPO_ROOT / ".venv-mplib" / "bin" / "python"
-RUNNER = Path(__file__).with_name("mplib_peer_runner.py")
+PEER_PYTHON = Path(".venv-mplib") / "bin" / "python"
+RUNNER = Path("tools") / "mplib_peer_runner.py"
 
 
 def run_mplib_peer(problem: PlanningProblem, planner: str, queries: int, time_limit_s: float,
                    seed: int, python: Path = PEER_PYTHON) -> dict:
     """Runs the peer; returns its result.json (rows, median_s, p95_s, resolution facts...)."""
     if not Path(python).exists():
-        raise RminiUserError(f"mplib peer environment not found ({python}): run `make peer-env` first")
+        raise RminiUserError(f"mplib peer environment not found ({python}): run `make peer-env` first "
+                             "(from the repository root)")
+    if not RUNNER.is_file():
+        raise RminiUserError(f"{RUNNER} not found: the mplib peer runs from the repository root")
     boxes = []
     for obstacle in problem.scenario.static_obstacles:
         if obstacle.shape.kind != "box":

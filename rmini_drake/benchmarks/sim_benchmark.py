@@ -26,16 +26,16 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from rmini_drake.atomic_files import atomic_write_text
 from rmini_drake.scenario.loader import LoadedScenario
-from rmini_drake.simulation.sim_station import make_sim_station
+from rmini_drake.station.sim import make_sim_station
 
 # (label, file suffix, function name) -> cumulative time of that function.
 PARTS = [
     ("leg planning (OMPL + Drake checks)", "planning/motion_planner.py", "plan"),
-    ("time parameterisation (Toppra + spline check)", "simulation/leg_trajectory.py", "time_leg"),
-    ("collision monitor (10 ms)", "simulation/collision_monitor.py", "_update"),
-    ("command follower (every step)", "simulation/cycle_planner.py", "_calc"),
-    ("moving obstacles (pose and state outputs)", "simulation/moving_obstacle.py", "_calc_pose"),
-    ("moving obstacles (pose and state outputs)", "simulation/moving_obstacle.py", "_calc_state"),
+    ("time parameterisation (Toppra + spline check)", "planning/leg_trajectory.py", "time_leg"),
+    ("collision monitor (10 ms)", "systems/collision_monitor.py", "_update"),
+    ("command follower (every step)", "systems/command_follower.py", "_calc"),
+    ("moving obstacles (pose and state outputs)", "systems/moving_obstacle.py", "_calc_pose"),
+    ("moving obstacles (pose and state outputs)", "systems/moving_obstacle.py", "_calc_state"),
     ("writing outputs (csv, plot, replay)", "simulation/runner.py", "_write_outputs"),
     ("set-up (IK, worlds, diagram)", "scenario/loader.py", "build_planning_problem"),
     ("set-up (IK, worlds, diagram)", "simulation/diagram_builder.py", "build_simulation"),
@@ -44,14 +44,13 @@ PARTS = [
 
 def station_baseline_s(scenario: LoadedScenario, duration: float, q0) -> float:
     """Wall time of the bare station (plant + PD) holding q0 for `duration` seconds."""
-    handles = make_sim_station([], [], scenario.spec.simulation.time_step_s, scenario.robot_model)
+    handles = make_sim_station(static_obstacles=[], moving_obstacles=[], time_step=scenario.spec.simulation.time_step_s,
+                               urdf_path=scenario.robot_model, initial_position=q0)
     builder = DiagramBuilder()
     station = builder.AddSystem(handles.diagram)
     source = builder.AddSystem(ConstantVectorSource(np.asarray(q0)))
     builder.Connect(source.get_output_port(), station.GetInputPort("r_mini.position"))
     simulator = Simulator(builder.Build())
-    handles.plant.SetPositions(handles.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
-                               handles.arm, q0)
     began = time.perf_counter()
     simulator.AdvanceTo(duration)
     return time.perf_counter() - began

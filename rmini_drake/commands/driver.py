@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rmini_drake.hardware.lcm_conventions import (
+from rmini_drake.lcm_conventions import (
     COMMAND_CHANNEL,
     DEFAULT_LCM_URL,
     DIAG_CHANNEL,

@@ -16,7 +16,7 @@ def add_parser(subparsers):
     parser.add_argument("--pty", action="store_true", help="serve on a new pseudo-terminal (required)")
     parser.add_argument("--baud", type=int, default=115200, help="UART rate the arm runs at (default 115200)")
     parser.add_argument("--initial-pose", default="home",
-                        help="a configuration name from models/r_mini.yaml or 6 comma-separated radians")
+                        help="a configuration name from rmini_drake/models/r_mini.yaml or 6 comma-separated radians")
     parser.add_argument("--encoderless", action="store_true",
                         help="report the firmware's own position estimate (STATUS flag ESTIMATED)")
     parser.add_argument("--encoder-counts", type=int, default=16384,

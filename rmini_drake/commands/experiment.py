@@ -6,7 +6,6 @@ import dataclasses
 from pathlib import Path
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.paths import REPO_ROOT
 
 
 def add_parser(subparsers):
@@ -33,7 +32,7 @@ def run(args) -> int:
         if args.duration <= 0:
             raise RminiUserError(f"--duration must be positive, got {args.duration}")
         spec = dataclasses.replace(spec, duration_s=args.duration)
-    output = args.output or REPO_ROOT / "results" / (spec.name or args.experiment.stem)
+    output = args.output or Path("results") / (spec.name or args.experiment.stem)
     check_output_is_free(output)
     run_experiment(spec, scenarios, output)
     print((output / "table5.md").read_text())

@@ -12,7 +12,7 @@ from rmini_drake.paths import ROBOT_DESCRIPTION_YAML, ROBOT_URDF
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
 from rmini_drake.robot_description import load_robot_description
-from rmini_drake.shapes import ShapeSpec
+from rmini_drake.scene.shapes import ShapeSpec
 from rmini_drake.urdf_generator import generate_urdf
 
 
@@ -21,7 +21,7 @@ def add_parser(subparsers):
     actions = parser.add_subparsers(dest="model_action", required=True)
     check = actions.add_parser("check", help="load the model, print its facts, solve the eq. 4.1 poses")
     check.set_defaults(func=run_check)
-    generate = actions.add_parser("generate", help="regenerate models/r_mini.urdf from models/r_mini.yaml")
+    generate = actions.add_parser("generate", help="regenerate the packaged r_mini.urdf from r_mini.yaml")
     generate.add_argument("--check", action="store_true",
                           help="do not write; exit 1 if the committed URDF is out of date")
     generate.set_defaults(func=run_generate)

@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.paths import REPO_ROOT
 from rmini_drake.scenario.loader import load_scenario
 
 
@@ -55,7 +54,7 @@ def apply_overrides(scenario, duration=None, seed=None, speed=None, replay=None,
 
 def with_obstacle_phase(scenario, phase: float):
     """The scenario with every harmonic moving obstacle at the given phase."""
-    from rmini_drake.simulation.obstacle_motion import HarmonicMotion
+    from rmini_drake.scene.obstacle_motion import HarmonicMotion
 
     moving = []
     for obstacle in scenario.moving_obstacles:
@@ -75,7 +74,7 @@ def output_folder(scenario, override: Path | None) -> Path:
         return override
     if scenario.spec.output.directory:
         return Path(scenario.spec.output.directory)
-    return REPO_ROOT / "results" / scenario.spec.name
+    return Path("results") / scenario.spec.name
 
 
 def run(args) -> int:

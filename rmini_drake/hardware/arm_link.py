@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.hardware.lcm_conventions import DriverFault
 from rmini_drake.hardware.protocol import (
     HOST_ACCEPTS,
     NUM_JOINTS,
@@ -33,6 +32,7 @@ from rmini_drake.hardware.protocol import (
     to_micro_vector,
 )
 from rmini_drake.hardware.serial_port import LinkLost, SerialPort, open_serial
+from rmini_drake.lcm_conventions import DriverFault
 
 
 @dataclass

@@ -1,7 +1,7 @@
 """A minimal LCM peer for the driver: stream joint commands, or reset latched faults at the current pose.
 
-    python -m rmini_drake.hardware.command_peer [--lcm-url URL] [--amplitude 0.1 --frequency 0.5]
-    python -m rmini_drake.hardware.command_peer --reset
+    rmini command-peer [--lcm-url URL] [--amplitude 0.1 --frequency 0.5]
+    rmini command-peer --reset
 
 It waits for the driver's first status (so it starts from the arm's real pose, as a
 diagram must), prints one "streaming ..." line, then publishes lcmt_panda_command at
@@ -19,7 +19,7 @@ import time
 
 from rmini_drake.errors import RminiUserError
 from rmini_drake.hardware import lcm_bridge
-from rmini_drake.hardware.lcm_conventions import (
+from rmini_drake.lcm_conventions import (
     COMMAND_CHANNEL,
     DEFAULT_LCM_URL,
     RESET_CHANNEL,
@@ -28,8 +28,8 @@ from rmini_drake.hardware.lcm_conventions import (
 )
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The command's flags (`rmini command-peer`)."""
     parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL)
     parser.add_argument("--command-channel", default=COMMAND_CHANNEL)
     parser.add_argument("--status-channel", default=STATUS_CHANNEL)
@@ -41,7 +41,9 @@ def main(argv=None) -> int:
     parser.add_argument("--frequency", type=float, default=0.5, help="sine frequency [Hz]")
     parser.add_argument("--duration", type=float, default=math.inf, help="stop after this long [s]")
     parser.add_argument("--reset", action="store_true", help="reset latched faults at the current pose, exit")
-    args = parser.parse_args(argv)
+
+
+def main(args: argparse.Namespace) -> int:
     try:
         if not 1 <= args.joint <= 6 or args.rate <= 0:
             raise RminiUserError("--joint must be 1..6 and --rate positive")
@@ -88,6 +90,3 @@ def _reset(lcm, args, latest) -> int:
     print(f"reset: still robot_mode {RobotMode(latest[-1].robot_mode).name}", flush=True)
     return 1
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

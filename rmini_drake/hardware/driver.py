@@ -33,15 +33,6 @@ import numpy as np
 from rmini_drake.errors import RminiUserError
 from rmini_drake.hardware import lcm_bridge
 from rmini_drake.hardware.arm_link import ArmLink
-from rmini_drake.hardware.lcm_conventions import (
-    COMMAND_CHANNEL,
-    DEFAULT_LCM_URL,
-    DIAG_CHANNEL,
-    RESET_CHANNEL,
-    STATUS_CHANNEL,
-    DriverFault,
-    robot_mode,
-)
 from rmini_drake.hardware.protocol import (
     PAYLOAD_LENGTH,
     CommandFlag,
@@ -51,6 +42,15 @@ from rmini_drake.hardware.protocol import (
 )
 from rmini_drake.hardware.safety import Action, SafetyConfig, SafetyFilter
 from rmini_drake.hardware.serial_port import baud_constant
+from rmini_drake.lcm_conventions import (
+    COMMAND_CHANNEL,
+    DEFAULT_LCM_URL,
+    DIAG_CHANNEL,
+    RESET_CHANNEL,
+    STATUS_CHANNEL,
+    DriverFault,
+    robot_mode,
+)
 from rmini_drake.robot_description import load_robot_description
 
 # wire bytes of one STATUS frame: COBS adds one byte, plus the 0x00 delimiter

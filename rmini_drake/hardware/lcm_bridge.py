@@ -9,48 +9,18 @@ the positions or the name of the rejection counter.
 
 from __future__ import annotations
 
-import ipaddress
 import math
 import os
 import time
 from typing import NamedTuple
-from urllib.parse import parse_qs, urlsplit
 
 from drake import lcmt_drake_signal, lcmt_panda_command, lcmt_panda_status
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.hardware.lcm_conventions import DIAG_FIELDS
 from rmini_drake.hardware.protocol import NUM_JOINTS
+from rmini_drake.lcm_conventions import DIAG_FIELDS, validate_lcm_url
 
-_UDPM_OPTIONS = {"ttl", "recv_buf_size"}
-
-
-def validate_lcm_url(url: str) -> str:
-    """Returns the URL if the driver can use it; RminiUserError naming the problem otherwise."""
-    parts = urlsplit(url)
-    if parts.scheme == "memq":
-        raise RminiUserError(f"--lcm-url {url}: memq:// works only inside one process; the driver "
-                             "is a separate process (use udpm://GROUP:PORT?ttl=0)")
-    if parts.scheme != "udpm":
-        raise RminiUserError(f"--lcm-url {url}: unknown LCM provider {parts.scheme!r} "
-                             "(use udpm://GROUP:PORT?ttl=0)")
-    try:
-        group = ipaddress.IPv4Address(parts.hostname or "")
-        port = parts.port
-    except ValueError as error:
-        raise RminiUserError(f"--lcm-url {url}: {error}") from None
-    if not group.is_multicast:
-        raise RminiUserError(f"--lcm-url {url}: {group} is not a multicast address (224.0.0.0/4)")
-    if port is None or not 0 < port < 65536:
-        raise RminiUserError(f"--lcm-url {url}: needs a port, e.g. udpm://{group}:7667?ttl=0")
-    options = parse_qs(parts.query, keep_blank_values=True)
-    unknown = sorted(set(options) - _UDPM_OPTIONS)
-    if unknown:
-        raise RminiUserError(f"--lcm-url {url}: unknown option {unknown[0]!r} (known: ttl, recv_buf_size)")
-    for name, values in options.items():
-        if not values[-1].isdigit():
-            raise RminiUserError(f"--lcm-url {url}: option {name} must be a whole number")
-    return url
+__all__ = ["validate_lcm_url", "open_lcm", "decode_command"]  # validate_lcm_url: the contract's, re-exported
 
 
 def open_lcm(url: str, probe_timeout: float = 1.0):

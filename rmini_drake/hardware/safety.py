@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rmini_drake.hardware.lcm_conventions import DriverFault
+from rmini_drake.lcm_conventions import DriverFault
 
 
 @dataclass(frozen=True)

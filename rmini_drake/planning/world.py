@@ -19,35 +19,21 @@ interpolated along with the arm).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from pydrake.math import RigidTransform
-from pydrake.multibody.plant import CoulombFriction
-from pydrake.multibody.tree import SpatialInertia, UnitInertia
-from pydrake.planning import (LinearDistanceAndInterpolationProvider, RobotDiagramBuilder,
-                              SceneGraphCollisionChecker)
 from pydrake.common import Parallelism
+from pydrake.planning import LinearDistanceAndInterpolationProvider, RobotDiagramBuilder, SceneGraphCollisionChecker
 
 from rmini_drake.arm_model import add_r_mini
 from rmini_drake.errors import RminiUserError
 from rmini_drake.paths import ROBOT_URDF
 from rmini_drake.planning.displacement_bound import joint_displacement_bounds
 from rmini_drake.robot_description import RobotDescription, load_robot_description
-from rmini_drake.shapes import FLOOR_SIZE, ShapeSpec
+from rmini_drake.scene import ABSENT_POSITION, PlacedObstacle, register_scene
 
-# Where an obstacle that is not (yet) in the scene is parked: far below the floor.
-ABSENT_POSITION = np.array([0.0, 0.0, -100.0])
-
-
-@dataclass(frozen=True)
-class PlacedObstacle:
-    """A named obstacle shape; `pose` is its pose for a static one (ignored for moving)."""
-
-    name: str
-    shape: ShapeSpec
-    pose: RigidTransform = field(default_factory=RigidTransform)
+__all__ = ["ABSENT_POSITION", "CollisionSettings", "PlacedObstacle", "PlanningWorld"]  # the scene's, re-exported
 
 
 @dataclass(frozen=True)
@@ -65,15 +51,6 @@ class CollisionSettings:
         return self
 
 
-OBSTACLE_COLOR = np.array([0.55, 0.25, 0.75, 0.6])
-FLOOR_COLOR = np.array([0.6, 0.6, 0.6, 1.0])
-
-
-def _register(plant, body, pose, shape, name, color):
-    plant.RegisterCollisionGeometry(body, pose, shape, name, CoulombFriction(0.5, 0.5))
-    plant.RegisterVisualGeometry(body, pose, shape, name, color)
-
-
 class PlanningWorld:
     """A SceneGraphCollisionChecker over r_mini and a scene."""
 
@@ -89,16 +66,10 @@ class PlanningWorld:
         builder = RobotDiagramBuilder(time_step=0.0)
         plant = builder.plant()
         self.arm = add_r_mini(plant, urdf_path)
-        world = plant.world_body()
-        _register(plant, world, RigidTransform([0, 0, -FLOOR_SIZE[2] / 2]),
-                  ShapeSpec("box", FLOOR_SIZE).to_drake(), "floor", FLOOR_COLOR)
-        # Each obstacle is a body of its own (static ones welded to the world), so distance
-        # queries can tell the obstacles apart from each other and from the floor.
-        self.obstacle_bodies = {}
-        for obstacle in self.static_obstacles:
-            body = self._add_obstacle_body(plant, obstacle)
-            plant.WeldFrames(world.body_frame(), body.body_frame(), obstacle.pose)
-        self._moving_bodies = [self._add_obstacle_body(plant, obstacle) for obstacle in self.moving_obstacles]
+        # Each obstacle a body of its own (static ones welded, moving ones free): see scene.registration.
+        scene = register_scene(plant, self.static_obstacles, self.moving_obstacles, collision=True)
+        self.obstacle_bodies = scene.obstacle_bodies
+        self._moving_bodies = scene.moving_bodies
         plant.Finalize()
         self.diagram = builder.Build()
         self.plant = self.diagram.plant()
@@ -120,14 +91,6 @@ class PlanningWorld:
             implicit_context_parallelism=Parallelism.Max() if settings.parallelism else Parallelism(1),
         )
 
-    def _add_obstacle_body(self, plant, obstacle: PlacedObstacle):
-        instance = plant.AddModelInstance(obstacle.name)
-        body = plant.AddRigidBody(obstacle.name, instance,
-                                  SpatialInertia(1.0, np.zeros(3), UnitInertia(0.01, 0.01, 0.01)))
-        _register(plant, body, RigidTransform(), obstacle.shape.to_drake(), obstacle.name, OBSTACLE_COLOR)
-        self.obstacle_bodies[obstacle.name] = body
-        return body
-
     def full_configuration(self, q_arm, obstacle_positions=None) -> np.ndarray:
         """The checker's q: arm joints plus each moving obstacle at the given position.
 
@@ -141,9 +104,6 @@ class PlanningWorld:
             q[start:start + 4] = (1.0, 0.0, 0.0, 0.0)
             q[start + 4:start + 7] = ABSENT_POSITION if position is None else position
         return q
-
-    def arm_configuration(self, q_full) -> np.ndarray:
-        return np.asarray(q_full)[self.arm_indices]
 
     def config_free(self, q_arm, obstacle_positions=None) -> bool:
         return bool(self.checker.CheckConfigCollisionFree(

@@ -14,47 +14,43 @@ from pathlib import Path
 
 import numpy as np
 
+from rmini_drake.arm_model import ArmKinematics
 from rmini_drake.errors import RminiUserError, located
-from rmini_drake.hardware.lcm_bridge import validate_lcm_url
+from rmini_drake.lcm_conventions import validate_lcm_url
+from rmini_drake.modes import MODE_NAMES
 from rmini_drake.newton_ik import NewtonIk
-from rmini_drake.paths import REPO_ROOT
-from rmini_drake.planning.joint_space import PlannerSettings
+from rmini_drake.paths import resolve_robot_model
 from rmini_drake.planning.goals import GoalResolver
+from rmini_drake.planning.joint_space import PlannerSettings
 from rmini_drake.planning.motion_planner import check_planner_name
-from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+from rmini_drake.planning.world import CollisionSettings, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
-from rmini_drake.robot_description import load_robot_description
+from rmini_drake.robot_description import RobotDescription, load_robot_description
 from rmini_drake.scenario.schema import Scenario, TargetSpec
 from rmini_drake.scenario.typed_yaml import load_typed_yaml
-from rmini_drake.shapes import ShapeSpec
-from rmini_drake.simulation.obstacle_motion import HarmonicMotion, WaypointMotion
+from rmini_drake.scene import HarmonicMotion, MovingObstacleDef, PlacedObstacle, ShapeSpec, WaypointMotion
 
+__all__ = ["LoadedScenario", "MovingObstacleDef", "PlanningProblem", "build_planning_problem", "load_scenario"]
 
-PLANNING_MODES = ("paper",)
+PLANNING_MODES = MODE_NAMES  # the registry's names (rmini_drake/modes)
 LATENCY_MODELS = ("measured", "fixed")
 
 
 @dataclass(frozen=True)
-class MovingObstacleDef:
-    """A validated moving obstacle: its shape and its motion (a function of sim time)."""
-
-    name: str
-    shape: ShapeSpec
-    motion: HarmonicMotion | WaypointMotion
-    appear_time_s: float
-
-    @property
-    def placed(self) -> PlacedObstacle:
-        return PlacedObstacle(self.name, self.shape)
-
-
-@dataclass(frozen=True)
 class LoadedScenario:
+    """A validated scenario. `robot_model` is the URDF; `robot` the description beside it
+    (same name, .yaml): the one robot model every part of a run uses."""
+
     path: Path
     spec: Scenario
     robot_model: Path
     static_obstacles: tuple[PlacedObstacle, ...]
     moving_obstacles: tuple[MovingObstacleDef, ...] = ()
+    robot: RobotDescription | None = None
+
+    @property
+    def description(self) -> RobotDescription:
+        return self.robot if self.robot is not None else load_robot_description()
 
     @property
     def source(self) -> str:
@@ -86,13 +82,16 @@ def _validate_target(source: str, key: str, target: TargetSpec, lower, upper) ->
                           f"{q[i]:.4f} rad is outside joint{i + 1}'s limits [{lower[i]:.4f}, {upper[i]:.4f}]")
 
 
-def _resolve_model_path(source: str, text: str) -> Path:
-    path = Path(text)
-    if not path.is_absolute():
-        path = REPO_ROOT / path
-    if not path.is_file():
-        raise located(source, "robot_model", f"model file not found: {path}")
-    return path
+def _load_robot_model(source: str, scenario_path: Path, text: str) -> tuple[Path, RobotDescription]:
+    """The URDF and its description (the .yaml of the same name beside it)."""
+    path = resolve_robot_model(text, scenario_path.parent)
+    if path is None:
+        raise located(source, "robot_model", f"model file not found: {text} (a packaged model name such as "
+                      "r_mini.urdf, or a path absolute or relative to the scenario's folder)")
+    description_path = path.with_suffix(".yaml")
+    if not description_path.is_file():
+        raise located(source, "robot_model", f"{path} has no robot description {description_path.name} beside it")
+    return path, load_robot_description(description_path)
 
 
 def load_scenario(path: Path | str) -> LoadedScenario:
@@ -102,8 +101,7 @@ def load_scenario(path: Path | str) -> LoadedScenario:
     source = str(path)
     if not spec.name:
         spec = dataclasses.replace(spec, name=path.stem)
-    model = _resolve_model_path(source, spec.robot_model)
-    description = load_robot_description()
+    model, description = _load_robot_model(source, path, spec.robot_model)
     _validate_target(source, "initial", spec.initial, description.lower_limits, description.upper_limits)
     _validate_target(source, "goal", spec.goal, description.lower_limits, description.upper_limits)
     obstacles, names = [], set()
@@ -113,10 +111,7 @@ def load_scenario(path: Path | str) -> LoadedScenario:
         if name in names or name == "floor":
             raise located(source, f"{key}.name", f"duplicate or reserved obstacle name {name!r}")
         names.add(name)
-        try:
-            shape = ShapeSpec.parse(obstacle.shape, obstacle.size, f"{source}: {key}")
-        except RminiUserError:
-            raise
+        shape = ShapeSpec.parse(obstacle.shape, obstacle.size, f"{source}: {key}")
         obstacles.append(PlacedObstacle(name, shape, pose_from_paper_form(obstacle.pose, f"{source}: {key}.pose")))
     for i, target in enumerate(spec.intermediate):
         _validate_target(source, f"intermediate[{i}]", target, description.lower_limits, description.upper_limits)
@@ -140,7 +135,7 @@ def load_scenario(path: Path | str) -> LoadedScenario:
     if planner.range < 0:
         raise located(source, "planner.range", f"must be >= 0, got {planner.range}")
     return LoadedScenario(path=path, spec=spec, robot_model=model, static_obstacles=tuple(obstacles),
-                          moving_obstacles=tuple(moving))
+                          moving_obstacles=tuple(moving), robot=description)
 
 
 def _vector3(source, key, values) -> np.ndarray:
@@ -224,7 +219,7 @@ class PlanningProblem:
     scenario: LoadedScenario
     world: PlanningWorld
     ik: NewtonIk
-    start_q: np.ndarray  # where the arm starts: the initial target's joints (or, on hardware, measured)
+    start_q: np.ndarray  # the initial target's joints (a station's own start: StationHandles.initial_position)
     goal: object  # pose (7 values) or joints (6 values), as the scenario gave it
     goal_q: np.ndarray  # the goal joints a joint-space planner uses (nearest branch to start)
     initial_q: np.ndarray | None = None  # the initial target's joints
@@ -254,11 +249,12 @@ def resolve_target(world: PlanningWorld, resolver: GoalResolver, source: str, ke
 def build_planning_problem(scenario: LoadedScenario, parallelism: bool = True) -> PlanningProblem:
     """World + start/goal joints. The initial pose is solved from `home` (nearest branch)."""
     settings = dataclasses.replace(scenario.collision_settings(), parallelism=parallelism)
+    description = scenario.description
     world = PlanningWorld(list(scenario.static_obstacles), [m.placed for m in scenario.moving_obstacles],
-                          settings=settings, urdf_path=scenario.robot_model)
-    ik = NewtonIk()
+                          settings=settings, urdf_path=scenario.robot_model, description=description)
+    ik = NewtonIk(ArmKinematics.create(scenario.robot_model, description))
     resolver = GoalResolver(ik, world)
-    home = ik.kinematics.description.configurations["home"]
+    home = description.configurations["home"]
     spec = scenario.spec
     start_q = resolve_target(world, resolver, scenario.source, "initial", spec.initial, home)
     goal_q = resolve_target(world, resolver, scenario.source, "goal", spec.goal, start_q)

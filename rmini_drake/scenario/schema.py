@@ -118,7 +118,7 @@ class HardwareSpec:
 class Scenario:
     name: str = ""
     description: str = ""
-    robot_model: str = "models/r_mini.urdf"  # relative to the repository root
+    robot_model: str = "r_mini.urdf"  # a packaged model, or a path (absolute or relative to the scenario file)
     initial: TargetSpec = field(default_factory=TargetSpec)
     goal: TargetSpec = field(default_factory=TargetSpec)
     intermediate: list[TargetSpec] = field(default_factory=list)  # optional poses between initial and goal

@@ -3,7 +3,8 @@
 The DOT text comes from Drake's GetGraphvizString; its system ids depend on how many
 systems the process built before, so they are renumbered in order of appearance. The
 SVG is rendered by Graphviz's `dot` and carries the SHA-256 of the DOT it was made from,
-so a test can tell a stale picture without Graphviz installed.
+so a test can tell a stale picture without Graphviz installed. Run from the repository
+root (the folders are relative paths).
 """
 
 from __future__ import annotations
@@ -15,7 +16,10 @@ import subprocess
 from pathlib import Path
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.paths import DIAGRAMS_DIR, SCENARIOS_DIR
+
+# A maintainer's command, run from the repository root (like `git`): relative paths.
+DIAGRAMS_DIR = Path("diagrams")
+SCENARIOS_DIR = Path("scenarios")
 
 DIAGRAM_SCENARIO = SCENARIOS_DIR / "seed_dynamic_50.yaml"
 DOT_PATH = DIAGRAMS_DIR / "simulation.dot"
@@ -49,9 +53,12 @@ def simulation_dot() -> str:
 
     from rmini_drake.scenario.loader import build_planning_problem, load_scenario
     from rmini_drake.simulation.diagram_builder import build_simulation
+    from rmini_drake.station import make_station
 
     scenario = load_scenario(DIAGRAM_SCENARIO)
-    sim = build_simulation(scenario, build_planning_problem(scenario, parallelism=False), Meshcat())
+    problem = build_planning_problem(scenario, parallelism=False)
+    station = make_station(scenario, hardware=False, meshcat=Meshcat(), initial_position=problem.initial_q)
+    sim = build_simulation(scenario, problem, station=station)
     # Drake's own systems gain ports between versions, so the picture names the version.
     return f"// drake {drake_version()}\n" + normalise_ids(sim.diagram.GetGraphvizString(max_depth=2))
 

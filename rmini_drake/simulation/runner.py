@@ -22,11 +22,13 @@ from pydrake.systems.framework import EventStatus
 from tqdm import tqdm
 
 from rmini_drake.errors import RminiUserError
+from rmini_drake.lcm_conventions import STATION_FAULT_NONE, STATION_FAULT_STALE
 from rmini_drake.planning.motion_planner import seed_ompl
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
 from rmini_drake.simulation.collision_cause import collision_cause
 from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
 from rmini_drake.simulation.run_outputs import write_joint_plot, write_timeseries
+from rmini_drake.station import make_station
 
 CHUNK_S = 0.1  # simulate in chunks: progress bar updates and the stop-on-collision check
 
@@ -72,9 +74,9 @@ class RunSummary:
 
 
 def _fault_text(code: float) -> str | None:
-    if code == 0:
+    if code == STATION_FAULT_NONE:
         return None
-    if code == 2:
+    if code == STATION_FAULT_STALE:
         return "arm status went stale (driver, serial link or arm lost): commands stopped, the driver holds the arm"
     return "the driver reported a fault (robot_mode not idle/move): commands stopped, the arm holds"
 
@@ -83,68 +85,59 @@ def _fmt_ms(value):
     return "-" if value is None else f"{1e3 * value:.1f} ms"
 
 
-def _initialize(sim: SimulationDiagram, simulator: Simulator, q0) -> None:
-    context = simulator.get_mutable_context()
-    handles = sim.station_handles
-    plant_context = handles.plant.GetMyMutableContextFromRoot(context)
-    handles.plant.SetPositions(plant_context, handles.arm, q0)
-    interpolator = handles.diagram.GetSubsystemByName("desired_state_from_position")
-    interpolator.set_initial_position(interpolator.GetMyMutableContextFromRoot(context), q0)
+@dataclass
+class _Built:
+    sim: SimulationDiagram
+    problem: object
+    realtime_rate: float
+    setup_s: float
 
 
-def _hardware_setup(scenario: LoadedScenario, problem):
-    """Connects to the driver, waits for the first status and starts from the measured pose."""
-    from rmini_drake.simulation.hardware_station import (HardwareSettings, make_hardware_station, open_lcm,
-                                                         wait_for_first_status)
-    hw = scenario.spec.hardware
-    settings = HardwareSettings(hw.lcm_url, hw.command_channel, hw.status_channel, hw.status_timeout_s,
-                                hw.startup_timeout_s)
-    first = wait_for_first_status(settings)
-    lcm = open_lcm(hw.lcm_url)
-    q0 = np.asarray(first.joint_position, dtype=float)
-    if not problem.world.config_free(q0):
+@dataclass
+class _Ran:
+    context: object
+    simulate_s: float
+    fault_code: float
+
+
+def _first_target(scenario: LoadedScenario, problem, station) -> int:
+    """0 when the station's arm starts away from the initial pose (it goes there first), else 1.
+
+    The start must be collision-free in the scenario: a physical arm starts wherever it was
+    left, so it is checked here, against the planning world.
+    """
+    q0 = station.initial_position
+    if station.hardware and not problem.world.config_free(q0):
         raise RminiUserError(f"the arm's measured pose {np.round(q0, 3).tolist()} is in collision (or within the "
                              "clearance margin) in the scenario: move it clear first")
-    problem.start_q = q0
-    at_initial = np.allclose(q0, problem.initial_q, atol=0.02)
-
-    def factory(loaded):
-        return make_hardware_station(settings, lcm, first, list(loaded.static_obstacles),
-                                     [m.placed for m in loaded.moving_obstacles], loaded.robot_model)
-    return factory, (1 if at_initial else 0)
+    return 1 if np.allclose(q0, problem.initial_q, atol=0.02) else 0
 
 
-def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat | None = None,
-             progress: bool = True, realtime_rate: float = 0.0, hardware: bool = False) -> RunSummary:
-    """Runs the scenario and writes its results into `output` (replaced atomically).
-
-    hardware=True swaps the simulated station for the hardware station (the physical arm
-    through `rmini driver`), runs at real time, and ends the run on a station fault.
-    """
+def build(scenario: LoadedScenario, *, seed: int, meshcat: Meshcat | None, hardware: bool,
+          realtime_rate: float) -> _Built:
+    """The planning problem, the station (sim or hardware) and the diagram around them."""
     spec = scenario.spec
     seed_ompl(seed)
     began = time.perf_counter()
     problem = build_planning_problem(scenario)
     if meshcat is None and spec.output.replay:
         meshcat = Meshcat()
-    factory, first_target = (None, 1)
-    if hardware:
-        if spec.hardware is None:
-            raise RminiUserError(f"{scenario.source}: --hardware needs a 'hardware:' block (lcm_url, channels)")
-        factory, first_target = _hardware_setup(scenario, problem)
-        realtime_rate = 1.0
-    sim = build_simulation(scenario, problem, meshcat, station_factory=factory, first_target=first_target)
-    setup_s = time.perf_counter() - began
+    station = make_station(scenario, hardware=hardware, meshcat=meshcat, initial_position=problem.initial_q)
+    sim = build_simulation(scenario, problem, station=station, first_target=_first_target(scenario, problem, station))
+    sim.meshcat = meshcat
+    return _Built(sim, problem, 1.0 if hardware else realtime_rate, time.perf_counter() - began)
+
+
+def run(built: _Built, *, progress: bool) -> _Ran:
+    """Simulates to the scenario's duration, the first contact (if it says so) or a station fault."""
+    sim, spec = built.sim, built.problem.scenario.spec
     simulator = Simulator(sim.diagram)
-    simulator.set_target_realtime_rate(realtime_rate)
-    if not hardware:
-        _initialize(sim, simulator, problem.start_q)
+    simulator.set_target_realtime_rate(built.realtime_rate)
     if sim.visualizer is not None:
         # Positional: the keyword was renamed between drake 1.51 and 1.58.
-        sim.visualizer.StartRecording(realtime_rate > 0)
+        sim.visualizer.StartRecording(built.realtime_rate > 0)
     simulator.Initialize()
     context = simulator.get_context()
-    monitor_context = sim.monitor.GetMyContextFromRoot(context)
     fault_port = sim.station.GetOutputPort("r_mini.fault")
 
     # Stop at the step that records the first contact (the paper's metric), not a chunk
@@ -153,11 +146,11 @@ def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat
         if spec.stop_on_first_collision and \
                 sim.monitor.first_contact(sim.monitor.GetMyContextFromRoot(root_context))[0] is not None:
             return EventStatus.ReachedTermination(sim.monitor, "first contact")
-        if fault_port.Eval(sim.station.GetMyContextFromRoot(root_context))[0] != 0:
+        if fault_port.Eval(sim.station.GetMyContextFromRoot(root_context))[0] != STATION_FAULT_NONE:
             return EventStatus.ReachedTermination(sim.station, "station fault")
         return EventStatus.Succeeded()
     simulator.set_monitor(stop_conditions)
-    sim_began = time.perf_counter()
+    began = time.perf_counter()
     end = spec.duration_s
     bar = tqdm(total=round(end, 3), desc=spec.name, unit="sim s", disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s [{elapsed}<{remaining}]")
@@ -169,8 +162,15 @@ def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             break
     bar.close()
-    simulate_s = time.perf_counter() - sim_began
     fault_code = float(fault_port.Eval(sim.station.GetMyContextFromRoot(context))[0])
+    return _Ran(context, time.perf_counter() - began, fault_code)
+
+
+def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, object]:
+    """The run's summary (wall time and real-time factor filled in by `write`) and its cycle state."""
+    sim, scenario = built.sim, built.problem.scenario
+    spec, context = scenario.spec, ran.context
+    monitor_context = sim.monitor.GetMyContextFromRoot(context)
     planner_state = sim.planner.cycle_state(sim.planner.GetMyContextFromRoot(context))
     contact_time, contact_with = sim.monitor.first_contact(monitor_context)
     run_s = contact_time if (spec.stop_on_first_collision and contact_time is not None) else context.get_time()
@@ -183,17 +183,32 @@ def simulate(scenario: LoadedScenario, seed: int, output: Path, meshcat: Meshcat
     cause = collision_cause(contact_time, contact_index, contact_position, planner_state.log)
     summary = RunSummary(
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
-        planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=end,
+        planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=spec.duration_s,
         duration_run_s=float(run_s), collided=contact_time is not None, time_to_first_collision_s=contact_time,
-        first_collision_with=contact_with, collision_cause=cause, station_fault=_fault_text(fault_code),
+        first_collision_with=contact_with, collision_cause=cause, station_fault=_fault_text(ran.fault_code),
         min_clearance_m=sim.monitor.min_clearance(monitor_context),
         legs_completed=planner_state.legs_completed, legs_failed=planner_state.legs_failed,
         planning_time_median_s=float(np.median(planning_walls)) if planning_walls else None,
         planning_time_p95_s=float(np.percentile(planning_walls, 95)) if planning_walls else None,
         wall_time_s=0.0, real_time_factor=0.0,
-        wall_time_breakdown_s={"setup": setup_s, "simulate": simulate_s,
+        wall_time_breakdown_s={"setup": built.setup_s, "simulate": ran.simulate_s,
                                "of_which_planning": float(sum(planning_walls))})
-    _write_outputs(sim, context, summary, planner_state, output, run_s, began)
+    return summary, planner_state
+
+
+def simulate(scenario: LoadedScenario, seed: int, output: Path, *, meshcat: Meshcat | None = None,
+             progress: bool = True, realtime_rate: float = 0.0, hardware: bool = False) -> RunSummary:
+    """Runs the scenario and writes its results into `output` (replaced atomically).
+
+    build -> run -> summarise -> write. hardware=True swaps the simulated station for the
+    hardware station (the physical arm through `rmini driver`), runs at real time, and
+    ends the run on a station fault.
+    """
+    began = time.perf_counter()
+    built = build(scenario, seed=seed, meshcat=meshcat, hardware=hardware, realtime_rate=realtime_rate)
+    ran = run(built, progress=progress)
+    summary, planner_state = summarise(built, ran, seed=seed)
+    _write_outputs(built.sim, ran.context, summary, planner_state, output, summary.duration_run_s, began)
     return summary
 
 

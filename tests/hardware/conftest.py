@@ -1,8 +1,7 @@
 """Fixtures for the hardware tests: real processes over a pty and udpm:// LCM on loopback."""
 
 import pytest
-
-from rmini_drake.hardware.harness import LcmPeer, ProcessGroup, ensure_multicast_route, unique_lcm_url
+from harness import LcmPeer, ProcessGroup, ensure_multicast_route, unique_lcm_url
 
 
 @pytest.fixture(scope="session")

@@ -8,9 +8,8 @@ import time
 
 import numpy as np
 import pytest
-
-from rmini_drake.hardware.harness import PYTHON, ManagedProcess, mode_is
-from rmini_drake.paths import REPO_ROOT
+from harness import PYTHON, ManagedProcess, mode_is
+from helpers import REPO as REPO_ROOT
 
 SCENARIO = REPO_ROOT / "scenarios" / "hardware_benchmark.yaml"
 FAST_GUARD = ("--startup-guard", "0.2")

@@ -9,10 +9,10 @@ import time
 
 import numpy as np
 import pytest
+from harness import mode_is
 
 from rmini_drake.hardware import lcm_bridge
-from rmini_drake.hardware.harness import mode_is
-from rmini_drake.hardware.lcm_conventions import DriverFault, RobotMode
+from rmini_drake.lcm_conventions import DriverFault, RobotMode
 
 FAST_GUARD = ("--startup-guard", "0.2")
 SLACK = 0.1  # [s] scheduler noise allowance on reaction times
@@ -281,7 +281,7 @@ def test_an_encoderless_arm_is_reported_as_such(make_rig):
 def test_a_stopped_driver_holds_the_arm_and_a_new_one_resynchronises(procs, lcm_url):
     arm = procs.emulator()
     first = procs.driver(arm.path, lcm_url, *FAST_GUARD)
-    from rmini_drake.hardware.harness import LcmPeer
+    from harness import LcmPeer
     peer = LcmPeer(lcm_url)
     q0 = list(peer.wait_for_status(timeout=20.0).joint_position)
     time.sleep(0.2)
@@ -303,7 +303,7 @@ def test_a_stopped_driver_holds_the_arm_and_a_new_one_resynchronises(procs, lcm_
 
 def test_a_lost_port_is_reopened_and_the_new_session_starts_with_the_guard(procs, lcm_url, tmp_path):
     """The cable is pulled and plugged back: the device path (a by-id style symlink) returns."""
-    from rmini_drake.hardware.harness import LcmPeer
+    from harness import LcmPeer
     port = tmp_path / "ttyRMINI"
     first = procs.emulator()
     port.symlink_to(first.path)

@@ -3,8 +3,8 @@
 import time
 
 import pytest
+from harness import mode_is
 
-from rmini_drake.hardware.harness import mode_is
 from rmini_drake.hardware.protocol import (
     HOST_ACCEPTS,
     ArmMode,

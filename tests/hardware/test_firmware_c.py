@@ -4,8 +4,7 @@ import shutil
 import subprocess
 
 import pytest
-
-from rmini_drake.paths import REPO_ROOT
+from helpers import REPO as REPO_ROOT
 
 FIRMWARE = REPO_ROOT / "hardware" / "firmware"
 SOURCES = ["rmini_crc16.c", "rmini_cobs.c", "rmini_protocol.c", "rmini_arm.c", "test/test_rmini.c"]

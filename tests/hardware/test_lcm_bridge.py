@@ -8,7 +8,7 @@ from drake import lcmt_panda_command
 
 from rmini_drake.errors import RminiUserError
 from rmini_drake.hardware import lcm_bridge
-from rmini_drake.hardware.lcm_conventions import DIAG_FIELDS, DriverFault, RobotMode, is_healthy, robot_mode
+from rmini_drake.lcm_conventions import DIAG_FIELDS, DriverFault, RobotMode, is_healthy, robot_mode
 
 
 @pytest.mark.parametrize("url, problem", [

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from rmini_drake.hardware.lcm_conventions import DriverFault
 from rmini_drake.hardware.safety import Action, SafetyConfig, SafetyFilter
+from rmini_drake.lcm_conventions import DriverFault
 
 HOME = np.array([0.0, 1.5708, 3.1416, 0.0, 3.1416, 0.0])
 

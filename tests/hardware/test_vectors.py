@@ -1,8 +1,10 @@
 """The shared vectors: committed files are what the generator writes, and Python meets every one."""
 
 import json
+import sys
 
 import pytest
+from helpers import REPO
 
 from rmini_drake.hardware import cobs
 from rmini_drake.hardware.arm_firmware import ArmConfig, ArmFirmware
@@ -19,7 +21,9 @@ from rmini_drake.hardware.protocol import (
     from_micro,
     to_micro,
 )
-from rmini_drake.hardware.vectors import (
+
+sys.path.insert(0, str(REPO / "tools"))  # the generator is a tool of the checkout, not of the package
+from vectors import (  # noqa: E402
     VECTORS_HEADER,
     VECTORS_JSON,
     build_vectors,
@@ -37,8 +41,8 @@ def vectors():
 
 def test_committed_vectors_are_what_the_generator_writes():
     text = render_json(build_vectors())
-    assert VECTORS_JSON.read_text() == text, "run `python -m rmini_drake.hardware.vectors`"
-    assert VECTORS_HEADER.read_text() == render_c_header(text), "run `python -m rmini_drake.hardware.vectors`"
+    assert VECTORS_JSON.read_text() == text, "run `python tools/vectors.py`"
+    assert VECTORS_HEADER.read_text() == render_c_header(text), "run `python tools/vectors.py`"
 
 
 def test_crc_vectors(vectors):

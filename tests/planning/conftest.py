@@ -4,7 +4,7 @@ from rmini_drake.paper import BENCHMARK_BOX_POSE, BENCHMARK_BOX_SIZE
 from rmini_drake.planning.motion_planner import seed_ompl
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
-from rmini_drake.shapes import ShapeSpec
+from rmini_drake.scene.shapes import ShapeSpec
 
 # One seed for the whole test process (OMPL honours only the first).
 seed_ompl(7)

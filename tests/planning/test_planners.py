@@ -10,7 +10,7 @@ from rmini_drake.planning.motion_planner import MotionPlanner, check_planner_nam
 from rmini_drake.planning.task_space_rrt import TASK_SPACE_RRT
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
-from rmini_drake.shapes import ShapeSpec
+from rmini_drake.scene.shapes import ShapeSpec
 
 
 def _assert_valid_path(world, result, start, goal):

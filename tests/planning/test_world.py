@@ -5,7 +5,7 @@ from pydrake.math import RigidTransform
 from rmini_drake.errors import RminiUserError
 from rmini_drake.planning.displacement_bound import joint_displacement_bounds
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
-from rmini_drake.shapes import ShapeSpec
+from rmini_drake.scene.shapes import ShapeSpec
 
 
 def _shape_points(kinematics, description, q):

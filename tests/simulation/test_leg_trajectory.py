@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
+from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
 from rmini_drake.planning.world import CollisionSettings, PlanningWorld
-from rmini_drake.simulation.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
 
 
 @pytest.fixture(scope="module")

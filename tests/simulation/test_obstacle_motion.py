@@ -2,7 +2,7 @@ import math
 
 import numpy as np
 
-from rmini_drake.simulation.obstacle_motion import HarmonicMotion, WaypointMotion
+from rmini_drake.scene.obstacle_motion import HarmonicMotion, WaypointMotion
 
 
 def test_harmonic_motion_is_the_papers_oscillation_between_0_3_and_1_7_m():

@@ -1,7 +1,7 @@
 """Real processes for tests and the benchmark: the emulated arm, the driver, LCM peers.
 
 Everything here starts the same commands a user runs (`rmini emulate-arm --pty`,
-`rmini driver`, `python -m rmini_drake.hardware.command_peer`) as separate processes,
+`rmini driver`, `rmini command-peer`) as separate processes,
 reads their output on background threads (so no pipe ever fills), bounds every wait in
 time, and kills what it started (`stop()`, or `ProcessGroup` as a context manager).
 `LcmPeer` is an in-process LCM endpoint (a DrakeLcm pumped only by explicit calls, never
@@ -23,7 +23,7 @@ import time
 from dataclasses import dataclass, field
 
 from rmini_drake.hardware import lcm_bridge
-from rmini_drake.hardware.lcm_conventions import COMMAND_CHANNEL, DIAG_CHANNEL, RESET_CHANNEL, STATUS_CHANNEL
+from rmini_drake.lcm_conventions import COMMAND_CHANNEL, DIAG_CHANNEL, RESET_CHANNEL, STATUS_CHANNEL
 
 PYTHON = sys.executable
 _port_counter = itertools.count()
@@ -175,10 +175,10 @@ class DriverProcess(ManagedProcess):
 
 
 class PeerProcess(ManagedProcess):
-    """`python -m rmini_drake.hardware.command_peer ...`: a separate LCM command source."""
+    """`rmini command-peer ...`: a separate LCM command source."""
 
     def __init__(self, lcm_url: str, *extra: str):
-        super().__init__([PYTHON, "-m", "rmini_drake.hardware.command_peer", "--lcm-url", lcm_url, *extra],
+        super().__init__([PYTHON, "-m", "rmini_drake.cli", "command-peer", "--lcm-url", lcm_url, *extra],
                          "peer")
 
     def wait_streaming(self, timeout: float) -> bool:

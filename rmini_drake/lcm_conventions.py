@@ -1,6 +1,10 @@
-"""The LCM side of the r_mini driver: channels, message types, robot modes and fault bits.
+"""The LCM contract between the Drake diagram and the r_mini driver: URLs, channels, modes, faults.
 
-This is the contract with the Drake diagram (the HardwareStation): it subscribes to
+Neither side's: the driver (`rmini_drake.hardware`) and the hardware station
+(`rmini_drake.station.hardware`) both import it, and so does the scenario loader (the
+`hardware:` block's defaults and URL check), which imports nothing from either side.
+
+The hardware station subscribes to
 `RMINI_STATUS` and publishes `RMINI_COMMAND`, both Drake's Panda messages with 6 joints.
 
 * RMINI_COMMAND  `drake.lcmt_panda_command`: `num_joint_position = 6`, `joint_position` [rad],
@@ -19,19 +23,34 @@ This is the contract with the Drake diagram (the HardwareStation): it subscribes
 * RMINI_DRIVER_DIAG `drake.lcmt_drake_signal`, 10 Hz: named values `DIAG_FIELDS` — the
   fault bits, link and rejection counters, loop and status rates.
 
-`r_mini.fault` for the diagram: 0 when `robot_mode` is kIdle or kMove (`is_healthy`), else
-1; `DriverFault` bits on the diag channel say why.
+`r_mini.fault`, the stations' fault output: `STATION_FAULT_NONE` (0) when `robot_mode` is
+kIdle or kMove (`is_healthy`), `STATION_FAULT_ROBOT_MODE` (1) for any other mode
+(`DriverFault` bits on the diag channel say why), `STATION_FAULT_STALE` (2) when no new
+status arrived within the status timeout. The simulated station always reports 0.
 """
 
 from __future__ import annotations
 
 import enum
+import ipaddress
+from urllib.parse import parse_qs, urlsplit
+
+from rmini_drake.errors import RminiUserError
 
 COMMAND_CHANNEL = "RMINI_COMMAND"
 STATUS_CHANNEL = "RMINI_STATUS"
 RESET_CHANNEL = "RMINI_RESET"
 DIAG_CHANNEL = "RMINI_DRIVER_DIAG"
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+STATUS_TIMEOUT_S = 0.1  # the diagram: status older than this is a fault (STATION_FAULT_STALE)
+STARTUP_TIMEOUT_S = 5.0  # the diagram: how long to wait for the driver's first status
+COMMAND_PERIOD_S = 0.01  # 100 Hz: the driver's loop rate and the diagram's command rate
+
+STATION_FAULT_NONE = 0.0
+STATION_FAULT_ROBOT_MODE = 1.0
+STATION_FAULT_STALE = 2.0
+
+_UDPM_OPTIONS = {"ttl", "recv_buf_size"}
 
 
 class RobotMode(enum.IntEnum):
@@ -75,9 +94,12 @@ def robot_mode(faults: int, tracking: bool) -> RobotMode:
     return RobotMode.kMove if tracking else RobotMode.kIdle
 
 
+HEALTHY_MODES = (RobotMode.kIdle, RobotMode.kMove)
+
+
 def is_healthy(mode: int) -> bool:
     """What the diagram's `r_mini.fault` output should be 0 for."""
-    return mode in (RobotMode.kIdle, RobotMode.kMove)
+    return mode in HEALTHY_MODES
 
 
 DIAG_FIELDS = (
@@ -92,3 +114,31 @@ DIAG_FIELDS = (
     "resets_accepted", "resets_rejected", "resets_failed",
     "loop_overruns", "tick_late_max_ms",
 )
+
+
+def validate_lcm_url(url: str) -> str:
+    """Returns the URL if the driver can use it; RminiUserError naming the problem otherwise."""
+    parts = urlsplit(url)
+    if parts.scheme == "memq":
+        raise RminiUserError(f"--lcm-url {url}: memq:// works only inside one process; the driver "
+                             "is a separate process (use udpm://GROUP:PORT?ttl=0)")
+    if parts.scheme != "udpm":
+        raise RminiUserError(f"--lcm-url {url}: unknown LCM provider {parts.scheme!r} "
+                             "(use udpm://GROUP:PORT?ttl=0)")
+    try:
+        group = ipaddress.IPv4Address(parts.hostname or "")
+        port = parts.port
+    except ValueError as error:
+        raise RminiUserError(f"--lcm-url {url}: {error}") from None
+    if not group.is_multicast:
+        raise RminiUserError(f"--lcm-url {url}: {group} is not a multicast address (224.0.0.0/4)")
+    if port is None or not 0 < port < 65536:
+        raise RminiUserError(f"--lcm-url {url}: needs a port, e.g. udpm://{group}:7667?ttl=0")
+    options = parse_qs(parts.query, keep_blank_values=True)
+    unknown = sorted(set(options) - _UDPM_OPTIONS)
+    if unknown:
+        raise RminiUserError(f"--lcm-url {url}: unknown option {unknown[0]!r} (known: ttl, recv_buf_size)")
+    for name, values in options.items():
+        if not values[-1].isdigit():
+            raise RminiUserError(f"--lcm-url {url}: option {name} must be a whole number")
+    return url

@@ -54,9 +54,8 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import numpy as np
-
 import mplib
+import numpy as np
 from mplib import Pose
 from mplib.collision_detection import fcl
 

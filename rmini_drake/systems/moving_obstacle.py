@@ -8,7 +8,7 @@ from pydrake.geometry import FramePoseVector
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from rmini_drake.planning.world import ABSENT_POSITION
+from rmini_drake.scene import ABSENT_POSITION
 
 STATE_SIZE = 7  # x, y, z, vx, vy, vz, present (1 or 0)
 
@@ -21,11 +21,17 @@ def unpack_state(state) -> tuple[bool, np.ndarray, np.ndarray]:
 class MovingObstacle(LeafSystem):
     """An obstacle moving on a scripted path (harmonic or waypoints), a function of time.
 
-    Output ports:
-      geometry_pose: FramePoseVector for its illustration frame in SceneGraph (so meshcat
-        draws it); parked far below the floor while absent.
-      state: [x, y, z, vx, vy, vz, present] (7), position of the obstacle's origin (m)
-        and velocity (m/s); present is 0 before the appear time.
+    .. pydrake_system::
+
+        name: moving_obstacle_<name>
+        output_ports:
+        - geometry_pose
+        - state
+
+    geometry_pose: FramePoseVector for its illustration frame in SceneGraph (so meshcat
+    draws it); parked far below the floor while absent.
+    state: [x, y, z, vx, vy, vz, present] (7), position of the obstacle's origin (m) and
+    velocity (m/s); present is 0 before the appear time.
     No inputs, no state: everything follows from the context's time.
     """
 

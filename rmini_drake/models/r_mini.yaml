@@ -1,6 +1,6 @@
 # r_mini: the one source of truth for the robot model.
 #
-# `rmini model generate` turns this file into models/r_mini.urdf; a test fails when the
+# `rmini model generate` turns this file into rmini_drake/models/r_mini.urdf; a test fails when the
 # committed URDF and the generator disagree. Edit numbers here, never in the URDF.
 #
 # Kinematics: Craig's *modified* DH convention,

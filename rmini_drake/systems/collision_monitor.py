@@ -1,8 +1,10 @@
 """CollisionMonitor: signed distance between the simulated arm and every obstacle, at a fixed rate.
 
 The simulated plant does not own the obstacles (a scripted proximity geometry would make
-it throw), so the distances are measured on a model that does: a PlanningWorld holding
-the arm, the static obstacles and the moving ones as free bodies. Each update sets that
+it throw), so the distances are measured on a model that does: the run's PlanningWorld
+(the arm, the static obstacles and the moving ones as free bodies, registered by
+rmini_drake.scene.register_scene), on a context of the monitor's own (the collision
+filters below are set in that context only, the checker's contexts are untouched). Each update sets that
 model to the arm's measured joints and the obstacles' true poses and asks SceneGraph for
 the signed distance of every (arm geometry, obstacle geometry) pair.
 """
@@ -14,7 +16,7 @@ from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, Role
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from rmini_drake.planning.world import PlanningWorld
-from rmini_drake.simulation.moving_obstacle import unpack_state
+from rmini_drake.systems.moving_obstacle import unpack_state
 
 NO_CONTACT = -1.0
 
@@ -66,11 +68,18 @@ class ObstacleDistances:
 class CollisionMonitor(LeafSystem):
     """Watches arm-obstacle clearance; records first contact and the minimum clearance.
 
-    Input ports:
-      position_measured: the simulated arm's joints (6).
-      <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
-    Output port:
-      clearance: [min over obstacles, then one per obstacle] (m), as of the last update;
+    .. pydrake_system::
+
+        name: collision_monitor
+        input_ports:
+        - position_measured
+        - <name>.state
+        output_ports:
+        - clearance
+
+    position_measured: the simulated arm's joints (6).
+    <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
+    clearance: [min over obstacles, then one per obstacle] (m), as of the last update;
         an absent moving obstacle reports +inf.
     Discrete state: [first_contact_time_s (-1 until contact), min_clearance_m,
       contact_obstacle_index (-1), clearance..., ] updated every `period_s`.

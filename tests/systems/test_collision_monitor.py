@@ -1,36 +1,16 @@
-"""The LeafSystems on their own, in small diagrams."""
+"""CollisionMonitor in a small diagram: clearance, cut-off, first contact."""
 
 import numpy as np
 import pytest
-from pydrake.geometry import SceneGraph
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from rmini_drake.planning.world import PlacedObstacle, PlanningWorld, CollisionSettings
-from rmini_drake.shapes import ShapeSpec
-from rmini_drake.simulation.collision_monitor import CollisionMonitor, ObstacleDistances
-from rmini_drake.simulation.moving_obstacle import MovingObstacle
-from rmini_drake.simulation.obstacle_motion import HarmonicMotion
+from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+from rmini_drake.scene.shapes import ShapeSpec
+from rmini_drake.systems.collision_monitor import CollisionMonitor, ObstacleDistances
 
 HOME = np.array([0, np.pi / 2, np.pi, 0, np.pi, 0])  # wrist at about (0.39, 0, 0.49)
-
-
-def test_moving_obstacle_reports_its_state_and_parks_while_absent():
-    from pydrake.geometry import GeometryFrame
-    scene_graph = SceneGraph()
-    source = scene_graph.RegisterSource("test")
-    frame = scene_graph.RegisterFrame(source, GeometryFrame("cylinder"))
-    motion = HarmonicMotion([1.0, 0, 0.5], [1, 0, 0], 0.7, 0.6, 0.0, appear_time_s=5.0)
-    system = MovingObstacle("cylinder", motion, frame)
-    context = system.CreateDefaultContext()
-    context.SetTime(4.0)
-    state = system.GetOutputPort("state").Eval(context)
-    assert state[6] == 0.0
-    assert system.GetOutputPort("geometry_pose").Eval(context).value(frame).translation()[2] < -50
-    context.SetTime(5.0 + 0.25 / 0.6)  # a quarter period: at x = 1.7
-    state = system.GetOutputPort("state").Eval(context)
-    assert state[6] == 1.0 and state[0] == pytest.approx(1.7) and abs(state[3]) < 1e-9
 
 
 def _monitor_diagram(obstacle_x):

@@ -9,10 +9,8 @@ of planning + timing, or a fixed value), while the obstacles keep moving. A leg 
 cannot be planned holds position and is retried after `retry_delay_s`; the failure is
 recorded.
 
-What happens *during* a leg is the planning mode's business (`PlanningMode.during_leg`):
-the paper's mode re-checks nothing. A later mode can re-check the committed command
-against the obstacles' predicted motion and replace it (replan, slow down) from that
-hook, without touching the diagram.
+Nothing is re-checked while a leg runs (the paper's mode, rmini_drake/modes/paper.py);
+a mode that re-checks or predicts brings its own planner system (rmini_drake/modes/).
 """
 
 from __future__ import annotations
@@ -25,9 +23,9 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
 from rmini_drake.planning.motion_planner import MotionPlanner
-from rmini_drake.simulation.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
-from rmini_drake.simulation.moving_obstacle import unpack_state
+from rmini_drake.systems.moving_obstacle import unpack_state
 
 
 @dataclass(frozen=True)
@@ -82,30 +80,31 @@ class LegPlanner:
         return result, timing
 
 
-class PaperMode:
-    """The paper's mode: snapshot at leg start, nothing re-checked while the leg runs."""
-
-    name = "paper"
-
-    def during_leg(self, t: float, state: CycleState, obstacle_states) -> CycleState | None:
-        return None
-
-
 class CycleSpacePlanner(LeafSystem):
     """The cycle-space planner (Algorithm 3).
 
-    Input ports:
-      position_measured: measured joints (6), recorded at each leg request.
-      <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
-    Output ports:
-      command_trajectory: the committed JointCommandTrajectory (abstract).
-      cycle_status: [legs_completed, legs_failed, legs_started, leg_active] (4).
+    .. pydrake_system::
+
+        name: cycle_space_planner
+        input_ports:
+        - position_measured
+        - <name>.state
+        output_ports:
+        - command_trajectory
+        - cycle_status
+
+    position_measured: measured joints (6), recorded at each leg request.
+    <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
+    command_trajectory: the committed JointCommandTrajectory (abstract).
+    cycle_status: [legs_completed, legs_failed, legs_started, leg_active] (4).
     State: one abstract CycleState, updated every `period_s` (an unrestricted update).
+    `leg_planner` needs only a `plan(q_start, target, snapshot, t_effective)` method
+    returning (result with .solved/.reason/.path_length_rad/.waypoints, timing or None).
     """
 
-    def __init__(self, leg_planner: LegPlanner, targets: list, q_initial, obstacle_names: list[str],
+    def __init__(self, *, leg_planner: LegPlanner, targets: list, q_initial, obstacle_names: list[str],
                  latency_model: str, fixed_latency_s: float, retry_delay_s: float, period_s: float,
-                 mode=None, first_target: int = 1):
+                 first_target: int = 1):
         super().__init__()
         self.set_name("cycle_space_planner")
         self._leg_planner = leg_planner
@@ -113,7 +112,6 @@ class CycleSpacePlanner(LeafSystem):
         self._latency_model = latency_model
         self._fixed_latency = fixed_latency_s
         self._retry_delay = retry_delay_s
-        self._mode = mode or PaperMode()
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
         self._obstacle_ports = [self.DeclareVectorInputPort(f"{name}.state", 7) for name in obstacle_names]
         initial = CycleState(command=JointCommandTrajectory.hold(q_initial, 0.0), leg_end_s=0.0,
@@ -149,10 +147,7 @@ class CycleSpacePlanner(LeafSystem):
         t = context.get_time()
         current = self.cycle_state(context)
         if t + 1e-9 < current.leg_end_s:
-            replaced = self._mode.during_leg(t, current, [p.Eval(context) for p in self._obstacle_ports])
-            if replaced is not None:
-                state.get_mutable_abstract_state(self._state_index).set_value(replaced)
-            return
+            return  # the leg (or the wait after a failure) is still running
         if current.leg_active:  # the leg ran to its end
             current = dataclasses.replace(current, leg_active=False, legs_completed=current.legs_completed + 1,
                                           next_target=(current.next_target + 1) % len(self._targets))
@@ -189,24 +184,3 @@ class CycleSpacePlanner(LeafSystem):
         return dataclasses.replace(current, command=JointCommandTrajectory(segments),
                                    leg_end_s=t + latency + timing.duration_s, leg_active=True,
                                    log=current.log + (record,))
-
-
-class CommandFollower(LeafSystem):
-    """Evaluates the committed command trajectory at the current time.
-
-    Input port:  command_trajectory (abstract JointCommandTrajectory)
-    Output port: position_command (6)
-    """
-
-    def __init__(self):
-        super().__init__()
-        self.set_name("command_follower")
-        self._trajectory = self.DeclareAbstractInputPort(
-            "command_trajectory", AbstractValue.Make(JointCommandTrajectory.hold(np.zeros(6), 0.0)))
-        # A function of time and the input only (not of the plant's state): evaluated once per step.
-        self.DeclareVectorOutputPort("position_command", 6, self._calc,
-                                     prerequisites_of_calc={self.time_ticket(),
-                                                            self._trajectory.ticket()})
-
-    def _calc(self, context, output):
-        output.SetFromVector(self._trajectory.Eval(context).value(context.get_time()))

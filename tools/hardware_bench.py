@@ -1,6 +1,6 @@
 """Hardware-path benchmark: emulated arm + driver as real processes, measured end to end.
 
-    python -m rmini_drake.hardware.bench [--seconds 10] [--bauds 115200,1000000] [--output DIR]
+    python tools/hardware_bench.py [--seconds 10] [--bauds 115200,1000000] [--output DIR]
 
 It measures, on this machine:
 * round-trip latency LCM command -> driver -> serial -> emulated arm -> serial -> driver ->
@@ -21,19 +21,24 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from rmini_drake.hardware.harness import (
+# The process harness is the hardware tests' (tests/hardware/harness.py): this tool runs
+# the same real processes the tests do.
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests" / "hardware"))
+from harness import (  # noqa: E402
     LcmPeer,
     ProcessGroup,
     ensure_multicast_route,
     mode_is,
     unique_lcm_url,
 )
-from rmini_drake.hardware.lcm_conventions import RobotMode
+
+from rmini_drake.lcm_conventions import RobotMode  # noqa: E402
 
 GUARD = ("--startup-guard", "0.2")
 

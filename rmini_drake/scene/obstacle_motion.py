@@ -1,4 +1,4 @@
-"""How a moving obstacle moves: pure functions of time, shared by the simulation and tests.
+"""How a moving obstacle moves: pure functions of time, shared by the systems, the planner and tests.
 
 Time is simulation time; each motion starts at the obstacle's appear time. Before it
 the obstacle is absent: not drawn where the arm could touch it, not in any snapshot.

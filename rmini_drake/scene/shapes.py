@@ -1,4 +1,4 @@
-"""Obstacle shapes shared by the planning world, the simulation and the scenario files.
+"""Obstacle shapes shared by the planning world, the stations and the scenario files.
 
 A shape is a kind ('box', 'cylinder', 'sphere') and its size: box [x, y, z],
 cylinder [radius, length] (axis = local z), sphere [radius], all in metres.
@@ -43,12 +43,3 @@ class ShapeSpec:
         if self.kind == "cylinder":
             return Cylinder(*self.size)
         return Sphere(self.size[0])
-
-    @property
-    def bounding_radius(self) -> float:
-        """Radius of a sphere about the shape's origin that contains it."""
-        if self.kind == "box":
-            return 0.5 * math.sqrt(sum(s * s for s in self.size))
-        if self.kind == "cylinder":
-            return math.hypot(self.size[0], 0.5 * self.size[1])
-        return self.size[0]
