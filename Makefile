@@ -30,11 +30,11 @@ demo: $(STAMP)
 	$(BIN)/rmini run scenarios/seed_dynamic_50.yaml
 
 test: $(STAMP) $(PEER_STAMP)
-	$(BIN)/ruff check rmini_drake tests
+	$(BIN)/ruff check rmini_drake tests tools
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
 lint: $(STAMP)
-	$(BIN)/ruff check rmini_drake tests
+	$(BIN)/ruff check rmini_drake tests tools
 
 bench: $(STAMP) $(PEER_STAMP)
 	$(BIN)/rmini bench-ik --output results/bench_ik

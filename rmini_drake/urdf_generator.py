@@ -10,12 +10,10 @@ so the URDF also loads in tools that do not know Drake's `world` link.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
-from rmini_drake.paths import ROBOT_DESCRIPTION_YAML, ROBOT_URDF
-from rmini_drake.robot_description import Link, RobotDescription, Shape, load_robot_description
+from rmini_drake.robot_description import Link, RobotDescription, Shape
 
 
 def _rpy_to_matrix(rpy) -> np.ndarray:
@@ -129,8 +127,3 @@ def generate_urdf(description: RobotDescription) -> str:
               f'    <child link="{description.tool_frame}"/>',
               '    <origin xyz="0 0 0" rpy="0 0 0"/>', "  </joint>", "</robot>", ""]
     return "\n".join(lines)
-
-
-def write_urdf(description_path: Path = ROBOT_DESCRIPTION_YAML, urdf_path: Path = ROBOT_URDF) -> Path:
-    urdf_path.write_text(generate_urdf(load_robot_description(description_path)))
-    return urdf_path

@@ -26,7 +26,7 @@ import select
 import signal
 import time
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -61,27 +61,35 @@ STATUS_WIRE_BYTES = PAYLOAD_LENGTH[MsgType.STATUS] + 2
 LCM_POLL_PERIOD = 0.001
 
 
+def _knob(default, help: str, *, group: str = "", kind=None):
+    """A DriverConfig field that is also a command-line flag (commands/driver.py generates them)."""
+    return field(default=default, metadata={"help": help, "group": group,
+                                            "type": kind or type(default)})
+
+
 @dataclass(frozen=True)
 class DriverConfig:
-    """Every knob of `rmini driver`; see its --help."""
+    """Every knob of `rmini driver`: each field is one flag (--field-name), its default written once."""
 
-    port: str
-    baud: int = 115200
-    lcm_url: str = DEFAULT_LCM_URL
-    command_channel: str = COMMAND_CHANNEL
-    status_channel: str = STATUS_CHANNEL
-    reset_channel: str = RESET_CHANNEL
-    diag_channel: str = DIAG_CHANNEL
-    rate: float = 100.0
-    command_expiry: float = 0.1
-    startup_guard: float = 0.5
-    jump_threshold: float = 0.3
-    limit_margin: float = 0.05
-    reset_tolerance: float = 0.05
-    status_timeout: float = 0.1
-    max_link_latency: float = 0.1
-    connect_timeout: float = 3.0
-    duration: float | None = None
+    port: str = field(metadata={"help": "the arm's serial device, e.g. /dev/ttyACM0", "group": "", "type": str})
+    baud: int = _knob(115200, "serial rate")
+    lcm_url: str = _knob(DEFAULT_LCM_URL, "LCM URL")
+    command_channel: str = _knob(COMMAND_CHANNEL, "lcmt_panda_command from the diagram")
+    status_channel: str = _knob(STATUS_CHANNEL, "lcmt_panda_status to the diagram")
+    reset_channel: str = _knob(RESET_CHANNEL, "lcmt_panda_command with the current pose: clears latched faults")
+    diag_channel: str = _knob(DIAG_CHANNEL, "lcmt_drake_signal diagnostics, 10 Hz")
+    rate: float = _knob(100.0, "control rate [Hz]")
+    command_expiry: float = _knob(0.1, "hold when the latest command is older than this [s]", group="safety")
+    startup_guard: float = _knob(0.5, "refuse commands this long after the link comes up [s]", group="safety")
+    jump_threshold: float = _knob(0.3, "reject and latch a command this far from the measured pose [rad]",
+                                  group="safety")
+    limit_margin: float = _knob(0.05, "clamp commands this far inside the joint limits [rad]", group="safety")
+    reset_tolerance: float = _knob(0.05, "a reset must name the measured pose within this [rad]", group="safety")
+    status_timeout: float = _knob(0.1, "arm silent after this long without a valid STATUS [s]", group="safety")
+    max_link_latency: float = _knob(0.1, "link too slow when a command is unacknowledged this long [s]",
+                                    group="safety")
+    connect_timeout: float = _knob(3.0, "how long to wait for the arm's first reply [s]")
+    duration: float | None = _knob(None, "exit after this many seconds", kind=float)
 
     def check(self) -> None:
         baud_constant(self.baud)

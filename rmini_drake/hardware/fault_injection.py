@@ -87,5 +87,3 @@ class FrameMangler:
             out.append((frame, corrupted))
         return out
 
-    def next_due(self) -> float | None:
-        return self._line[0][0] if self._line else None

@@ -36,12 +36,15 @@ from rmini_drake.scene import ABSENT_POSITION, PlacedObstacle, register_scene
 __all__ = ["ABSENT_POSITION", "CollisionSettings", "PlacedObstacle", "PlanningWorld"]  # the scene's, re-exported
 
 
+DEFAULT_MARGIN_M = 0.025  # the clearance margin scenarios get unless they say otherwise (planner.margin_m)
+
+
 @dataclass(frozen=True)
 class CollisionSettings:
     # Clearance margin (m): every checked configuration keeps this distance from the
     # scene and between non-adjacent links; edges are sampled at most 2 * margin of
     # point motion apart, which certifies them collision-free.
-    margin: float = 0.015
+    margin: float = DEFAULT_MARGIN_M
     parallelism: bool = True  # batched checks use all cores
 
     def validate(self, where: str = "collision") -> CollisionSettings:

@@ -9,6 +9,9 @@ paper's form [qx, qy, qz, qw, x, y, z]; joint states are 6 values in rad.
 
 from dataclasses import dataclass, field
 
+from rmini_drake import lcm_conventions
+from rmini_drake.planning.world import DEFAULT_MARGIN_M
+
 
 @dataclass
 class TargetSpec:
@@ -68,7 +71,7 @@ class PlannerSpec:
     range: float = 0.0  # rad; 0 keeps the planner's default
     # Clearance margin (m): planned configurations keep it from everything; edges are
     # certified collision-free by sampling at most 2 x margin of point motion apart.
-    margin_m: float = 0.025
+    margin_m: float = DEFAULT_MARGIN_M
 
 
 @dataclass
@@ -107,11 +110,11 @@ class OutputSpec:
 class HardwareSpec:
     """The physical arm, reached through `rmini driver` over LCM (`rmini run --hardware`)."""
 
-    lcm_url: str = "udpm://239.255.76.67:7667?ttl=0"
-    command_channel: str = "RMINI_COMMAND"
-    status_channel: str = "RMINI_STATUS"
-    status_timeout_s: float = 0.1  # status older than this stops the run (>= 0.1 s is sensible)
-    startup_timeout_s: float = 5.0  # wait this long for the first status
+    lcm_url: str = lcm_conventions.DEFAULT_LCM_URL
+    command_channel: str = lcm_conventions.COMMAND_CHANNEL
+    status_channel: str = lcm_conventions.STATUS_CHANNEL
+    status_timeout_s: float = lcm_conventions.STATUS_TIMEOUT_S  # status older than this stops the run
+    startup_timeout_s: float = lcm_conventions.STARTUP_TIMEOUT_S  # wait this long for the first status
 
 
 @dataclass
