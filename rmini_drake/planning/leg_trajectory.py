@@ -20,10 +20,13 @@ from pydrake.trajectories import PathParameterizedTrajectory, PiecewisePolynomia
 from rmini_drake.planning.world import PlanningWorld
 
 SPLINE_CHECK_STEP_RAD = 0.02
-# Toppra enforces the limits at its grid points only; between them the spline's
-# acceleration overshoots by up to ~8 % at 100 points, so it is given 10 % less.
-TOPPRA_GRID_POINTS = 100
+# Toppra enforces the limits at its grid points only. The spline's curvature jumps at its
+# knots, so a knot between two grid points let the acceleration overshoot by up to ~9 %:
+# the grid therefore also holds each knot (just before and just after it), and Toppra is
+# given 10 % less than the limit as headroom for what remains between grid points.
+TOPPRA_MIN_GRID_POINTS = 200
 TOPPRA_ACCELERATION_MARGIN = 0.9
+_KNOT_SIDE_S = 1e-6  # path parameter offset of the grid points on either side of a knot
 
 
 @dataclass
@@ -90,10 +93,13 @@ class JointCommandTrajectory:
 
 def _toppra(path, plant, velocity_limit, acceleration_limit):
     options = CalcGridPointsOptions()
-    options.min_points = 200
-    toppra = Toppra(path, plant, Toppra.CalcGridPoints(path, options))
+    options.min_points = TOPPRA_MIN_GRID_POINTS
+    knots = np.asarray(path.get_segment_times())
+    grid = np.concatenate([Toppra.CalcGridPoints(path, options), knots, knots - _KNOT_SIDE_S, knots + _KNOT_SIDE_S])
+    toppra = Toppra(path, plant, np.unique(np.clip(grid, path.start_time(), path.end_time())))
     toppra.AddJointVelocityLimit(-velocity_limit, velocity_limit)
-    toppra.AddJointAccelerationLimit(-acceleration_limit, acceleration_limit)
+    headroom = TOPPRA_ACCELERATION_MARGIN * np.asarray(acceleration_limit)
+    toppra.AddJointAccelerationLimit(-headroom, headroom)
     s = toppra.SolvePathParameterization()
     if s is None:
         return None
