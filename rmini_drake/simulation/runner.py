@@ -176,11 +176,13 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
     run_s = contact_time if (spec.stop_on_first_collision and contact_time is not None) else context.get_time()
     run_s = min(run_s, context.get_time())
     planning_walls = [leg.planning_wall_s for leg in planner_state.log]
-    moving_names = [m.name for m in scenario.moving_obstacles]
-    contact_index = moving_names.index(contact_with) if contact_with in moving_names else None
-    contact_position = (scenario.moving_obstacles[contact_index].motion.sample(contact_time).position
-                        if contact_index is not None else None)
-    cause = collision_cause(contact_time, contact_index, contact_position, planner_state.log)
+    cause = None
+    if contact_time is not None:
+        cause = collision_cause(contact_time, contact_with, planner_state.log,
+                                moving_names=[m.name for m in scenario.moving_obstacles],
+                                measured_q=_logged_at(sim, context, "measured", contact_time),
+                                commanded_q=_logged_at(sim, context, "command", contact_time),
+                                distances=sim.monitor.distances.by_name)
     summary = RunSummary(
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
         planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=spec.duration_s,
@@ -194,6 +196,14 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
         wall_time_breakdown_s={"setup": built.setup_s, "simulate": ran.simulate_s,
                                "of_which_planning": float(sum(planning_walls))})
     return summary, planner_state
+
+
+def _logged_at(sim: SimulationDiagram, context, key: str, t: float) -> np.ndarray:
+    """A logged signal's last sample at or before time t."""
+    log = sim.loggers[key].FindLog(context)
+    times = log.sample_times()
+    index = max(0, int(np.searchsorted(times, t + 1e-9, side="right")) - 1)
+    return log.data()[:, index]
 
 
 def simulate(scenario: LoadedScenario, seed: int, output: Path, *, meshcat: Meshcat | None = None,

@@ -64,6 +64,10 @@ class ObstacleDistances:
                 result[k] = pair.distance
         return result
 
+    def by_name(self, q_arm, obstacle_positions) -> dict[str, float]:
+        """`distances` keyed by obstacle name."""
+        return dict(zip(self.names, self.distances(q_arm, obstacle_positions).tolist()))
+
 
 class CollisionMonitor(LeafSystem):
     """Watches arm-obstacle clearance; records first contact and the minimum clearance.
@@ -88,7 +92,7 @@ class CollisionMonitor(LeafSystem):
     def __init__(self, distances: ObstacleDistances, moving_names: list[str], period_s: float):
         super().__init__()
         self.set_name("collision_monitor")
-        self._distances = distances
+        self.distances = distances
         self._n = len(distances.names)
         self._moving_index = {name: distances.names.index(name) for name in moving_names}
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
@@ -106,7 +110,7 @@ class CollisionMonitor(LeafSystem):
             is_present, position, _ = unpack_state(port.Eval(context))
             positions.append(position if is_present else None)
             present[self._moving_index[name]] = is_present
-        clearances = self._distances.distances(self._measured.Eval(context), positions or None)
+        clearances = self.distances.distances(self._measured.Eval(context), positions or None)
         clearances[~present] = np.inf
         updated = previous.copy()
         updated[3:] = clearances
@@ -125,7 +129,7 @@ class CollisionMonitor(LeafSystem):
         values = context.get_discrete_state(self._state).get_value()
         if values[0] < 0:
             return None, None
-        return float(values[0]), self._distances.names[int(values[2])]
+        return float(values[0]), self.distances.names[int(values[2])]
 
     def min_clearance(self, context) -> float:
         return float(context.get_discrete_state(self._state).get_value()[1])
