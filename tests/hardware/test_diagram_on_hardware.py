@@ -47,12 +47,13 @@ def test_the_diagram_runs_a_cycle_of_the_benchmark_on_the_emulated_arm(procs, lc
     arm = procs.emulator(f"--initial-pose={start_joints}")
     procs.driver(arm.path, lcm_url, *FAST_GUARD)
     out = tmp_path / "hw"
+    began = time.monotonic()  # the emulator's event clock: tracking must start after the diagram did
     diagram = _diagram(procs, lcm_url, out, 12)
     assert diagram.wait(timeout=90) == 0, diagram.stderr[-5:]
     summary = json.loads((out / "summary.json").read_text())
     assert summary["station_fault"] is None and not summary["collided"]
     assert summary["legs_completed"] >= 1 and summary["legs_failed"] == 0
-    assert arm.wait_for_event(mode_is("tracking"), timeout=0.1) is not None
+    assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None
     t, cmd, meas = _rows(out)
     assert np.abs(cmd[-1] - cmd[0]).max() > 0.5  # it really moved...
     assert np.abs(meas - cmd).max() < 0.25  # ...and the arm followed (first-order lag, LCM + serial latency)
@@ -63,8 +64,9 @@ def test_killing_the_driver_faults_the_diagram_within_its_threshold(procs, lcm_u
     arm = procs.emulator(f"--initial-pose={start_joints}")
     driver = procs.driver(arm.path, lcm_url, *FAST_GUARD)
     out = tmp_path / "hw"
+    began = time.monotonic()
     diagram = _diagram(procs, lcm_url, out, 30)
-    assert arm.wait_for_event(mode_is("tracking"), timeout=30) is not None
+    assert arm.wait_for_event(mode_is("tracking"), timeout=30, after=began) is not None
     time.sleep(1.0)
     driver.kill()
     assert diagram.wait(timeout=30) == 3  # a hardware fault ends the run with its own exit code
@@ -81,8 +83,9 @@ def test_killing_the_driver_faults_the_diagram_within_its_threshold(procs, lcm_u
 def test_killing_the_diagram_makes_the_arm_hold_within_the_command_expiry(procs, lcm_url, start_joints, tmp_path):
     arm = procs.emulator(f"--initial-pose={start_joints}")
     procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    began = time.monotonic()
     diagram = _diagram(procs, lcm_url, tmp_path / "hw", 30)
-    assert arm.wait_for_event(mode_is("tracking"), timeout=30) is not None
+    assert arm.wait_for_event(mode_is("tracking"), timeout=30, after=began) is not None
     time.sleep(1.0)
     # Kill while the diagram is streaming: during a long plan it sends nothing and the arm
     # is already holding, so there would be no hold *after* the kill to time.

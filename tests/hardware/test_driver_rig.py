@@ -143,9 +143,10 @@ def test_a_command_with_the_wrong_joint_count_is_counted_and_flagged(make_rig):
 def test_killing_the_lcm_peer_makes_the_arm_hold_within_the_command_expiry(procs, lcm_url):
     arm = procs.emulator()
     procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    began = time.monotonic()  # the emulator's event clock
     peer = procs.peer(lcm_url, "--amplitude", "0.05", "--frequency", "1")
     assert peer.wait_streaming(timeout=20.0)
-    assert arm.wait_for_event(mode_is("tracking"), timeout=5.0) is not None
+    assert arm.wait_for_event(mode_is("tracking"), timeout=5.0, after=began) is not None
     time.sleep(0.3)
     killed = peer.kill()
     hold = arm.wait_for_event(mode_is("holding"), timeout=2.0, after=killed)
@@ -158,9 +159,10 @@ def test_killing_the_lcm_peer_makes_the_arm_hold_within_the_command_expiry(procs
 def test_killing_the_driver_latches_the_arms_watchdog_within_200_ms(procs, lcm_url):
     arm = procs.emulator()
     driver = procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    began = time.monotonic()  # the emulator's event clock
     peer = procs.peer(lcm_url, "--amplitude", "0.05", "--frequency", "1")
     assert peer.wait_streaming(timeout=20.0)
-    assert arm.wait_for_event(mode_is("tracking"), timeout=5.0) is not None
+    assert arm.wait_for_event(mode_is("tracking"), timeout=5.0, after=began) is not None
     time.sleep(0.3)
     killed = driver.kill()
     fault = arm.wait_for_event(mode_is("fault"), timeout=2.0, after=killed)
@@ -220,8 +222,8 @@ def test_link_delays_beyond_the_expiry_make_the_driver_hold_and_report_a_slow_li
     assert hold is not None
     moved = abs(rig.peer.latest_status().joint_position[0] - rig.q0[0])
     assert moved <= description.velocity_limits[0] * (0.1 + 0.05) + 2e-3, f"moved {moved:.3f} rad"
-    last = rig.emulator.events()[-1] if rig.emulator.events()[-1]["event"] == "mode" else None
-    assert last is None or last["mode"] == "holding"
+    modes = [e for e in rig.emulator.events() if e.get("event") == "mode"]
+    assert modes[-1]["mode"] == "holding"  # still holding: no mode change since
 
 
 def test_a_republished_command_with_the_same_utime_is_not_fresh_and_the_arm_holds(make_rig):
