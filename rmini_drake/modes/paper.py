@@ -39,14 +39,14 @@ class PaperMode:
     name = "paper"
 
     def add_to_builder(self, builder, *, scenario, problem, station, obstacles: dict, command_input,
-                       position_measured, initial_position, first_target: int) -> PlanningHandles:
+                       position_measured, initial_position, first_target: int, start_path=None) -> PlanningHandles:
         spec = scenario.spec
         planning = spec.planning
         planner = builder.AddSystem(CycleSpacePlanner(
             leg_planner=make_leg_planner(scenario, problem), targets=cycle_targets(scenario),
             q_initial=initial_position, obstacle_names=list(obstacles), latency_model=planning.latency,
             fixed_latency_s=planning.fixed_latency_s, retry_delay_s=planning.retry_delay_s,
-            period_s=spec.simulation.planner_period_s, first_target=first_target))
+            period_s=spec.simulation.planner_period_s, first_target=first_target, start_path=start_path))
         follower = builder.AddSystem(CommandFollower())
         builder.Connect(planner.GetOutputPort("command_trajectory"), follower.get_input_port())
         builder.Connect(follower.get_output_port(), command_input)

@@ -48,11 +48,13 @@ class SimulationDiagram:
 
 
 def build_simulation(scenario: LoadedScenario, problem: PlanningProblem, *, station: StationHandles,
-                     first_target: int = 1) -> SimulationDiagram:
+                     first_target: int = 1, start_path=None) -> SimulationDiagram:
     """The full diagram around a built station (`rmini_drake.station.make_station`).
 
     first_target: the cycle target of the first leg (1: the arm starts at the initial
     pose; 0: it starts elsewhere, e.g. wherever the physical arm is, and goes there first).
+    start_path: joint waypoints the arm follows before its first leg (out of the clearance
+    margin, planning/start_state.py), or None.
     """
     spec = scenario.spec
     moving = list(scenario.moving_obstacles)
@@ -70,7 +72,7 @@ def build_simulation(scenario: LoadedScenario, problem: PlanningProblem, *, stat
     planning = planning_mode(spec.planning.mode).add_to_builder(
         builder, scenario=scenario, problem=problem, station=station_system, obstacles=obstacles,
         command_input=station_system.GetInputPort("r_mini.position"), position_measured=measured,
-        initial_position=station.initial_position, first_target=first_target)
+        initial_position=station.initial_position, first_target=first_target, start_path=start_path)
 
     # The monitor measures on the planning world's model (its own context): no extra plant.
     distances = ObstacleDistances(problem.world)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import shutil
+import sys
 import tempfile
 import time
 from dataclasses import dataclass
@@ -21,9 +22,9 @@ from pydrake.systems.analysis import Simulator, SimulatorStatus
 from pydrake.systems.framework import EventStatus
 from tqdm import tqdm
 
-from rmini_drake.errors import RminiUserError
 from rmini_drake.lcm_conventions import STATION_FAULT_NONE, STATION_FAULT_STALE
 from rmini_drake.planning.motion_planner import seed_ompl
+from rmini_drake.planning.start_state import escape_path
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
 from rmini_drake.simulation.collision_cause import collision_cause
 from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
@@ -100,17 +101,20 @@ class _Ran:
     fault_code: float
 
 
-def _first_target(scenario: LoadedScenario, problem, station) -> int:
-    """0 when the station's arm starts away from the initial pose (it goes there first), else 1.
+def _start(problem, station) -> tuple[int, np.ndarray | None]:
+    """The first leg's target and the way out of the clearance margin (None: not needed).
 
-    The start must be collision-free in the scenario: a physical arm starts wherever it was
-    left, so it is checked here, against the planning world.
+    First target 0 when the station's arm starts away from the initial pose (it goes there
+    first), else 1. A physical arm starts wherever it was left: a start inside the margin
+    but touching nothing first moves out of it (planning/start_state.py); contact is refused.
     """
     q0 = station.initial_position
-    if station.hardware and not problem.world.config_free(q0):
-        raise RminiUserError(f"the arm's measured pose {np.round(q0, 3).tolist()} is in collision (or within the "
-                             "clearance margin) in the scenario: move it clear first")
-    return 1 if np.allclose(q0, problem.initial_q, atol=0.02) else 0
+    escape = escape_path(problem.world, q0, problem.initial_q) if station.hardware else None
+    if escape is not None:
+        print(f"rmini: the arm starts {problem.world.clearance(q0):.3f} m from the scene, inside the "
+              f"{problem.world.settings.margin} m clearance margin: moving out of it first, toward the initial pose",
+              file=sys.stderr)
+    return (1 if np.allclose(q0, problem.initial_q, atol=0.02) else 0), escape
 
 
 def build(scenario: LoadedScenario, *, seed: int, meshcat: Meshcat | None, hardware: bool,
@@ -123,7 +127,8 @@ def build(scenario: LoadedScenario, *, seed: int, meshcat: Meshcat | None, hardw
     if meshcat is None and spec.output.replay:
         meshcat = Meshcat()
     station = make_station(scenario, hardware=hardware, meshcat=meshcat, initial_position=problem.initial_q)
-    sim = build_simulation(scenario, problem, station=station, first_target=_first_target(scenario, problem, station))
+    first_target, escape = _start(problem, station)
+    sim = build_simulation(scenario, problem, station=station, first_target=first_target, start_path=escape)
     sim.meshcat = meshcat
     return _Built(sim, problem, 1.0 if hardware else realtime_rate, time.perf_counter() - began)
 

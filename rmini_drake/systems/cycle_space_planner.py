@@ -71,6 +71,11 @@ class LegPlanner:
         self.velocity_limit = np.asarray(velocity_limit, dtype=float)
         self.acceleration_limit = np.asarray(acceleration_limit, dtype=float)
 
+    def time_path(self, waypoints, t0: float):
+        """A path timed from rest at t0 (a straight two-point path needs no collision re-check)."""
+        return time_leg(np.asarray(waypoints), t0, self.plant, self.velocity_limit, self.acceleration_limit,
+                        self.planner.world)
+
     def plan(self, q_start, target, snapshot, t_effective: float):
         result = self.planner.plan(q_start, target, snapshot)
         if not result.solved:
@@ -98,13 +103,14 @@ class CycleSpacePlanner(LeafSystem):
     command_trajectory: the committed JointCommandTrajectory (abstract).
     cycle_status: [legs_completed, legs_failed, legs_started, leg_active] (4).
     State: one abstract CycleState, updated every `period_s` (an unrestricted update).
-    `leg_planner` needs only a `plan(q_start, target, snapshot, t_effective)` method
-    returning (result with .solved/.reason/.path_length_rad/.waypoints, timing or None).
+    `leg_planner` needs a `plan(q_start, target, snapshot, t_effective)` method returning
+    (result with .solved/.reason/.path_length_rad/.waypoints, timing or None), and, with a
+    `start_path` (followed from t = 0 before the first leg), `time_path(waypoints, t0)`.
     """
 
     def __init__(self, *, leg_planner: LegPlanner, targets: list, q_initial, obstacle_names: list[str],
                  latency_model: str, fixed_latency_s: float, retry_delay_s: float, period_s: float,
-                 first_target: int = 1):
+                 first_target: int = 1, start_path=None):
         super().__init__()
         self.set_name("cycle_space_planner")
         self._leg_planner = leg_planner
@@ -116,6 +122,10 @@ class CycleSpacePlanner(LeafSystem):
         self._obstacle_ports = [self.DeclareVectorInputPort(f"{name}.state", 7) for name in obstacle_names]
         initial = CycleState(command=JointCommandTrajectory.hold(q_initial, 0.0), leg_end_s=0.0,
                              next_target=first_target % len(self._targets), leg_active=False)
+        if start_path is not None:  # follow it from t = 0; the first leg is planned where it ends
+            timing = leg_planner.time_path(start_path, 0.0)
+            initial = dataclasses.replace(initial, command=JointCommandTrajectory(timing.trajectory),
+                                          leg_end_s=timing.duration_s)
         self._state_index = self.DeclareAbstractState(AbstractValue.Make(initial))
         # Outputs depend on the abstract state only: declaring that lets Drake's cache serve
         # every later evaluation in a step instead of calling back into Python.

@@ -38,6 +38,10 @@ class StubLegPlanner:
         self.fail = set(fail)
         self.calls = []  # (q_start, target, snapshot, t_effective)
 
+    def time_path(self, waypoints, t0):
+        ramp = PiecewisePolynomial.FirstOrderHold([0.0, LEG_S], np.column_stack([waypoints[0], waypoints[-1]]))
+        return _Timing([TimedSegment(t0, t0 + LEG_S, ramp, np.array(waypoints[-1]))], LEG_S)
+
     def plan(self, q_start, target, snapshot, t_effective):
         self.calls.append((np.array(q_start), np.array(target), list(snapshot), t_effective))
         if len(self.calls) - 1 in self.fail:
@@ -47,11 +51,11 @@ class StubLegPlanner:
         return _Result(True, "solved", float(np.linalg.norm(np.subtract(target, q_start)))), _Timing([segment], LEG_S)
 
 
-def _simulate(until_s, *, stub, obstacle_state=None, first_target=1):
+def _simulate(until_s, *, stub, obstacle_state=None, first_target=1, start_path=None):
     dut = CycleSpacePlanner(leg_planner=stub, targets=TARGETS, q_initial=Q_START,
                             obstacle_names=[] if obstacle_state is None else ["cylinder"], latency_model="fixed",
                             fixed_latency_s=LATENCY_S, retry_delay_s=RETRY_S, period_s=0.01,
-                            first_target=first_target)
+                            first_target=first_target, start_path=start_path)
     context = dut.CreateDefaultContext()
     dut.GetInputPort("position_measured").FixValue(context, Q_START)
     if obstacle_state is not None:
@@ -138,3 +142,18 @@ def test_the_snapshot_marks_an_absent_obstacle_none():
     stub = StubLegPlanner()
     _simulate(0.05, stub=stub, obstacle_state=np.array([0.8, 0.1, 0.5, 0, 0, 0, 0.0]))
     assert stub.calls[0][2] == [None]
+
+
+ESCAPED = np.full(6, 0.1)
+
+
+def test_a_start_path_is_followed_before_the_first_leg_is_planned():
+    stub = StubLegPlanner()
+    _simulate(LEG_S - 0.1, stub=stub, start_path=np.array([Q_START, ESCAPED]))
+    assert stub.calls == []
+
+
+def test_the_first_leg_is_planned_from_where_the_start_path_ends():
+    stub = StubLegPlanner()
+    _simulate(LEG_S + 0.05, stub=stub, start_path=np.array([Q_START, ESCAPED]))
+    assert np.allclose(stub.calls[0][0], ESCAPED)
