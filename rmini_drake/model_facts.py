@@ -1,4 +1,4 @@
-"""The model facts of DESIGN §2, computed on the generated model (not asserted from data).
+"""The model facts of docs/DESIGN.md §2, computed on the generated model (not asserted from data).
 
 - the Jacobian has rank 6 at random configurations (the standard-DH reading has rank 5);
 - joint axes 4, 5 and 6 meet in one point (a Pieper wrist);

@@ -1,4 +1,4 @@
-"""Numbers taken from the seed paper (shared/seed/r_mini_paper.md), as read in DESIGN §2."""
+"""Numbers taken from the seed paper (shared/seed/r_mini_paper.md), as read in docs/DESIGN.md §2."""
 
 # Eq. 4.1, c_pose = [qx, qy, qz, qw, x, y, z]; the quaternion is normalised on use.
 EQ41_INITIAL_POSE = (0.0, 0.71, 0.0, 0.71, 0.43, 0.25, 0.42)

@@ -1,4 +1,4 @@
-"""The three facts of DESIGN §2, each of which the wrong DH reading would fail."""
+"""The three facts of docs/DESIGN.md §2, each of which the wrong DH reading would fail."""
 
 import numpy as np
 

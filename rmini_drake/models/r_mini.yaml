@@ -6,7 +6,7 @@
 # Kinematics: Craig's *modified* DH convention,
 #     T_{i-1,i} = Rx(alpha_{i-1}) * Tx(a_{i-1}) * Rz(theta_i) * Tz(d_i),
 # so row i holds alpha_{i-1}, a_{i-1}, d_i. This is the reading settled in
-# ../shared/DESIGN.md §2: the paper's Table 1 read with its own eq. 3.2 (standard DH)
+# docs/DESIGN.md §2: the paper's Table 1 read with its own eq. 3.2 (standard DH)
 # makes joints 1 and 2 coaxial (Jacobian rank 5 everywhere), and read in modified DH
 # as printed its wrist axes miss each other by 0.391 m and the eq. 4.1 poses are out of
 # reach. Moving the 0.391 m from d5 to d4 (a likely row slip) gives a Pieper arm (axes

@@ -8,7 +8,7 @@ is collision-free: thin obstacles cannot slip between samples, at any edge lengt
 
 Static obstacles are welded to the world. Moving obstacles are free bodies of the
 checker's plant, so their pose is part of every configuration the checker sees
-(DESIGN §3b: poses set in the checker's contexts do not stick). A checker configuration
+(docs/DESIGN.md §3b: poses set in the checker's contexts do not stick). A checker configuration
 is therefore the arm's 6 joints plus 7 values (qw qx qy qz x y z) per moving obstacle;
 `PlanningWorld.full_configuration` builds one. The obstacles' coordinates carry zero
 weight in the distance metric, so edge step size counts arm motion only, and an edge

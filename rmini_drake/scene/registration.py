@@ -9,7 +9,7 @@ Two uses, one function (`register_scene`):
 - `collision=False` (both stations): illustration only. The floor and static obstacles
   are visual geometry on the world body; each moving obstacle is a frame of its own
   SceneGraph source, posed by a `MovingObstacle` system through `<name>.pose`. A plant
-  would refuse proximity geometry it does not own (DESIGN §3b), and contact in the
+  would refuse proximity geometry it does not own (docs/DESIGN.md §3b), and contact in the
   simulated station is measured by the CollisionMonitor instead.
 """
 

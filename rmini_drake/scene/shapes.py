@@ -16,7 +16,7 @@ from rmini_drake.errors import RminiUserError
 SIZE_LENGTHS = {"box": 3, "cylinder": 2, "sphere": 1}
 
 # The floor is a thin box, not a HalfSpace: Drake's cylinder-halfspace signed distance
-# throws (DESIGN §3b). Its top face is z = 0.
+# throws (docs/DESIGN.md §3b). Its top face is z = 0.
 FLOOR_SIZE = (4.0, 4.0, 0.02)
 
 

@@ -1,4 +1,4 @@
-"""Wiring a scenario into the full diagram (shared/DESIGN.md §1, here /work/shared; README "Architecture").
+"""Wiring a scenario into the full diagram (docs/DESIGN.md §1; README "Simulation").
 
   MovingObstacle(s) --pose--> station (SceneGraph illustration)
         | state

@@ -47,7 +47,7 @@ def wait_for_first_status(spec: HardwareSpec, lcm: DrakeLcm | None = None) -> lc
 
     lcm=None (a real run) uses an LCM instance of its own, opened with the driver's probe:
     a Python subscription on the diagram's instance would be pumped inside AdvanceTo,
-    which crashes drake 1.58 (shared/DESIGN §3b). A given `lcm` (an in-process memq://
+    which crashes drake 1.58 (docs/DESIGN.md §3b). A given `lcm` (an in-process memq://
     test) is used as it is.
     """
     lcm = lcm if lcm is not None else lcm_bridge.open_lcm(spec.lcm_url)  # checks that LCM delivers (route)
