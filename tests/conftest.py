@@ -36,21 +36,3 @@ def floor_world():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
-
-
-_exit_status = 0
-
-
-def pytest_sessionfinish(session, exitstatus):
-    global _exit_status
-    _exit_status = int(exitstatus)
-
-
-def pytest_unconfigure(config):
-    # Exit without interpreter teardown, where OMPL's nanobind bindings would print
-    # "leaked" reports for objects Drake diagrams still hold, after pytest's summary line.
-    import os
-    import sys
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(_exit_status)

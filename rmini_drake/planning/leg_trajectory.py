@@ -126,7 +126,7 @@ class LegTiming:
     splined: bool
 
 
-def time_leg(waypoints: np.ndarray, t0: float, plant, velocity_limit: np.ndarray,
+def time_leg(waypoints: np.ndarray, t0: float, *, plant, velocity_limit: np.ndarray,
              acceleration_limit: np.ndarray, world: PlanningWorld, obstacles=None) -> LegTiming:
     """Timed segments for a leg starting (at rest) at time t0."""
     waypoints = np.asarray(waypoints, dtype=float)

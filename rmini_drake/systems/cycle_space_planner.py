@@ -73,15 +73,15 @@ class LegPlanner:
 
     def time_path(self, waypoints, t0: float):
         """A path timed from rest at t0 (a straight two-point path needs no collision re-check)."""
-        return time_leg(np.asarray(waypoints), t0, self.plant, self.velocity_limit, self.acceleration_limit,
-                        self.planner.world)
+        return time_leg(np.asarray(waypoints), t0, plant=self.plant, velocity_limit=self.velocity_limit,
+                        acceleration_limit=self.acceleration_limit, world=self.planner.world)
 
     def plan(self, q_start, target, snapshot, t_effective: float):
         result = self.planner.plan(q_start, target, snapshot)
         if not result.solved:
             return result, None
-        timing = time_leg(result.path, t_effective, self.plant, self.velocity_limit, self.acceleration_limit,
-                          self.planner.world, snapshot)
+        timing = time_leg(result.path, t_effective, plant=self.plant, velocity_limit=self.velocity_limit,
+                          acceleration_limit=self.acceleration_limit, world=self.planner.world, obstacles=snapshot)
         return result, timing
 
 

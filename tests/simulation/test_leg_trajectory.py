@@ -15,7 +15,7 @@ def test_leg_respects_scaled_velocity_and_acceleration_limits(world, kinematics,
                           [-0.5, 2.0, 2.8, 1.6, 2.6, -1.7]])
     scale = 0.5
     vmax, amax = description.velocity_limits * scale, description.acceleration_limits * scale
-    timing = time_leg(waypoints, 2.0, kinematics.plant, vmax, amax, world)
+    timing = time_leg(waypoints, 2.0, plant=kinematics.plant, velocity_limit=vmax, acceleration_limit=amax, world=world)
     command = JointCommandTrajectory(timing.trajectory)
     assert command.start_time == pytest.approx(2.0) and command.end_time == pytest.approx(2.0 + timing.duration_s)
     ts = np.linspace(command.start_time, command.end_time, 3000)
@@ -45,16 +45,17 @@ def test_sampled_accelerations_of_timed_legs_never_exceed_the_models_limits(worl
     waypoints = np.array([[0.5, 1.9, 2.9, 1.3, 3.6, -1.3], [0.0, 2.2, 2.5, 1.0, 3.2, -1.0],
                           [-0.5, 2.0, 2.8, 1.6, 2.6, -1.7], [0.3, 1.5, 2.4, 1.2, 3.0, -0.9]])
     amax = description.acceleration_limits * scale
-    timing = time_leg(waypoints, 0.0, kinematics.plant, description.velocity_limits * scale, amax, world)
+    timing = time_leg(waypoints, 0.0, plant=kinematics.plant, velocity_limit=description.velocity_limits * scale,
+                      acceleration_limit=amax, world=world)
     assert np.max(np.abs(_accelerations(timing)) / amax) <= 1.0
 
 
 def test_slower_speed_scaling_gives_a_longer_leg(world, kinematics, description):
     waypoints = np.array([[0.5, 1.9, 2.9, 1.3, 3.6, -1.3], [-0.5, 2.0, 2.8, 1.6, 2.6, -1.7]])
-    fast = time_leg(waypoints, 0.0, kinematics.plant, description.velocity_limits * 0.5,
-                    description.acceleration_limits * 0.5, world)
-    slow = time_leg(waypoints, 0.0, kinematics.plant, description.velocity_limits * 0.1,
-                    description.acceleration_limits * 0.1, world)
+    def timed(scale):
+        return time_leg(waypoints, 0.0, plant=kinematics.plant, velocity_limit=description.velocity_limits * scale,
+                        acceleration_limit=description.acceleration_limits * scale, world=world)
+    fast, slow = timed(0.5), timed(0.1)
     assert slow.duration_s > 4 * fast.duration_s
 
 
