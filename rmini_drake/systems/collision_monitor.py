@@ -12,6 +12,7 @@ the signed distance of every (arm geometry, obstacle geometry) pair.
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.containers import namedview
 from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, Role
 from pydrake.systems.framework import BasicVector, LeafSystem
 
@@ -19,6 +20,7 @@ from rmini_drake.planning.world import PlanningWorld
 from rmini_drake.systems.moving_obstacle import unpack_state
 
 NO_CONTACT = -1.0
+MonitorRecord = namedview("MonitorRecord", ["first_contact_time_s", "min_clearance_m", "contact_obstacle"])
 
 
 class ObstacleDistances:
@@ -85,8 +87,9 @@ class CollisionMonitor(LeafSystem):
     <name>.state: one per moving obstacle, [x, y, z, vx, vy, vz, present] (7).
     clearance: [min over obstacles, then one per obstacle] (m), as of the last update;
         an absent moving obstacle reports +inf.
-    Discrete state: [first_contact_time_s (-1 until contact), min_clearance_m,
-      contact_obstacle_index (-1), clearance..., ] updated every `period_s`.
+    Discrete state, updated every `period_s`, two groups: the record (`MonitorRecord`:
+    first_contact_time_s, -1 until contact; min_clearance_m; contact_obstacle, the index of
+    the obstacle touched first, -1) and the latest clearance per obstacle.
     """
 
     def __init__(self, distances: ObstacleDistances, moving_names: list[str], period_s: float):
@@ -97,14 +100,17 @@ class CollisionMonitor(LeafSystem):
         self._moving_index = {name: distances.names.index(name) for name in moving_names}
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
         self._obstacle_ports = [self.DeclareVectorInputPort(f"{name}.state", 7) for name in moving_names]
-        initial = np.concatenate([[NO_CONTACT, np.inf, -1.0], np.full(self._n, np.inf)])
-        self._state = self.DeclareDiscreteState(BasicVector(initial))
+        self._record = self.DeclareDiscreteState(BasicVector([NO_CONTACT, np.inf, -1.0]))  # MonitorRecord fields
+        self._clearances = self.DeclareDiscreteState(BasicVector(np.full(self._n, np.inf)))
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("clearance", 1 + self._n, self._calc_clearance,
                                      prerequisites_of_calc={self.xd_ticket()})
 
+    def _get_record(self, context):
+        return MonitorRecord(context.get_discrete_state(self._record).get_value().copy())
+
     def _update(self, context, discrete_state):
-        previous = context.get_discrete_state(self._state).get_value()
+        record = self._get_record(context)
         positions, present = [], np.ones(self._n, dtype=bool)
         for name, port in zip(self._moving_index, self._obstacle_ports):
             is_present, position, _ = unpack_state(port.Eval(context))
@@ -112,24 +118,23 @@ class CollisionMonitor(LeafSystem):
             present[self._moving_index[name]] = is_present
         clearances = self.distances.distances(self._measured.Eval(context), positions or None)
         clearances[~present] = np.inf
-        updated = previous.copy()
-        updated[3:] = clearances
         nearest = float(np.min(clearances)) if self._n else np.inf
-        updated[1] = min(previous[1], nearest)
-        if previous[0] < 0 and nearest < 0:
-            updated[0] = context.get_time()
-            updated[2] = float(np.argmin(clearances))
-        discrete_state.get_mutable_vector(self._state).SetFromVector(updated)
+        record.min_clearance_m = min(record.min_clearance_m, nearest)
+        if record.first_contact_time_s < 0 and nearest < 0:
+            record.first_contact_time_s = context.get_time()
+            record.contact_obstacle = float(np.argmin(clearances))
+        discrete_state.get_mutable_vector(self._record).SetFromVector(record[:])
+        discrete_state.get_mutable_vector(self._clearances).SetFromVector(clearances)
 
     def _calc_clearance(self, context, output):
-        values = context.get_discrete_state(self._state).get_value()[3:]
+        values = context.get_discrete_state(self._clearances).get_value()
         output.SetFromVector(np.concatenate([[np.min(values) if self._n else np.inf], values]))
 
     def first_contact(self, context) -> tuple[float | None, str | None]:
-        values = context.get_discrete_state(self._state).get_value()
-        if values[0] < 0:
+        record = self._get_record(context)
+        if record.first_contact_time_s < 0:
             return None, None
-        return float(values[0]), self.distances.names[int(values[2])]
+        return float(record.first_contact_time_s), self.distances.names[int(record.contact_obstacle)]
 
     def min_clearance(self, context) -> float:
-        return float(context.get_discrete_state(self._state).get_value()[1])
+        return float(self._get_record(context).min_clearance_m)
