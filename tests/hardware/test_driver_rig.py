@@ -222,8 +222,8 @@ def test_link_delays_beyond_the_expiry_make_the_driver_hold_and_report_a_slow_li
     assert hold is not None
     moved = abs(rig.peer.latest_status().joint_position[0] - rig.q0[0])
     assert moved <= description.velocity_limits[0] * (0.1 + 0.05) + 2e-3, f"moved {moved:.3f} rad"
-    modes = [e for e in rig.emulator.events() if e.get("event") == "mode"]
-    assert modes[-1]["mode"] == "holding"  # still holding: no mode change since
+    later = [e["mode"] for e in rig.emulator.events() if e.get("event") == "mode" and e["t"] > hold["t"]]
+    assert "tracking" not in later, later  # it never followed the slow link's commands again
 
 
 def test_a_republished_command_with_the_same_utime_is_not_fresh_and_the_arm_holds(make_rig):
