@@ -43,12 +43,23 @@ class PlannerSettings:
     # Also OMPL's rope shortcutting: about half the path length for about 5 ms more.
     rope_shortcuts: bool = False
     range: float = 0.0  # rad; 0 keeps the planner's default (OMPL: 20 % of the space extent)
+    # Lazy certification: the planner and the simplifier see edges screened with
+    # samples this many times sparser than certified (`PlanningWorld.edge_screen`); only
+    # the returned path is certified. A path that fails certification is planned again
+    # (`screened_attempts` times in all), then once more with certified edges throughout.
+    # 1 certifies every edge the planner looks at (the behaviour before lazy checking).
+    screen_coarseness: float = 3.0
+    screened_attempts: int = 2
 
     def validate(self, where: str = "planner") -> PlannerSettings:
         if not (math.isfinite(self.time_limit_s) and self.time_limit_s > 0):
             raise RminiUserError(f"{where}.time_limit_s: must be positive, got {self.time_limit_s!r}")
         if not (math.isfinite(self.range) and self.range >= 0):
             raise RminiUserError(f"{where}.range: must be >= 0, got {self.range!r}")
+        if not (math.isfinite(self.screen_coarseness) and self.screen_coarseness >= 1):
+            raise RminiUserError(f"{where}.screen_coarseness: must be >= 1, got {self.screen_coarseness!r}")
+        if self.screened_attempts < 0:
+            raise RminiUserError(f"{where}.screened_attempts: must be >= 0, got {self.screened_attempts!r}")
         return self
 
 
@@ -70,7 +81,11 @@ class DrakeValidityChecker(ob.StateValidityChecker):
 
 
 class DrakeMotionValidator(ob.MotionValidator):
-    """Edge validity = the world's certified edge check (one C++ call per edge)."""
+    """Edge validity = the world's edge check at the planner's current coarseness (one C++ call per edge).
+
+    Coarseness 1 is the certified check; above 1 a screen that can only be trusted when
+    it rejects (`PlanningWorld.edge_screen`).
+    """
 
     def __init__(self, si, planner: JointSpacePlanner):
         super().__init__(si)
@@ -79,6 +94,8 @@ class DrakeMotionValidator(ob.MotionValidator):
     def checkMotion(self, s1, s2) -> bool:
         p = self._planner
         obstacles = p.obstacle_positions
+        if p.coarseness > 1.0:
+            return p.world.edge_screen(_to_array(s1, 6), _to_array(s2, 6), obstacles, obstacles, p.coarseness)
         return p.world.edge_free(_to_array(s1, 6), _to_array(s2, 6), obstacles, obstacles)
 
 
@@ -91,6 +108,7 @@ class JointSpacePlanner:
         self.world = world
         self.settings = settings.validate()
         self.obstacle_positions = None
+        self.coarseness = 1.0  # of the edge checks OMPL sees in the current attempt
         plant = world.plant
         self.lower = plant.GetPositionLowerLimits()[world.arm_indices]
         self.upper = plant.GetPositionUpperLimits()[world.arm_indices]
@@ -165,12 +183,22 @@ class JointSpacePlanner:
             return result(False, R.START_IN_COLLISION)
         if not self.world.config_free(goal, obstacle_positions):
             return result(False, R.GOAL_IN_COLLISION)
-        raw, simplified = self._plan_once(start, goal, began + self.settings.time_limit_s)
-        if raw is None:
-            return result(False, R.TIMEOUT)
-        verify_began = time.perf_counter()
-        for candidate, was_simplified in ((simplified, True), (raw, False)):
-            if candidate is not None and verify_path(self.world, candidate, obstacle_positions)[0]:
-                return result(True, R.SOLVED, candidate, simplified=was_simplified,
-                              verification_time_s=time.perf_counter() - verify_began)
-        return result(False, R.VERIFICATION_FAILED, verification_time_s=time.perf_counter() - verify_began)
+        # Screened attempts first (cheap edges, certified result), then a certified one.
+        schedule = [self.settings.screen_coarseness] * self.settings.screened_attempts \
+            if self.settings.screen_coarseness > 1.0 else []
+        schedule.append(1.0)
+        verification_time = 0.0
+        for attempt, coarseness in enumerate(schedule, start=1):
+            self.coarseness = coarseness
+            raw, simplified = self._plan_once(start, goal, began + self.settings.time_limit_s)
+            if raw is None:
+                return result(False, R.TIMEOUT, attempts=attempt, verification_time_s=verification_time)
+            verify_began = time.perf_counter()
+            for candidate, was_simplified in ((simplified, True), (raw, False)):
+                if candidate is not None and verify_path(self.world, candidate, obstacle_positions)[0]:
+                    return result(True, R.SOLVED, candidate, simplified=was_simplified, attempts=attempt,
+                                  verification_time_s=verification_time + time.perf_counter() - verify_began)
+            verification_time += time.perf_counter() - verify_began
+            if time.perf_counter() >= began + self.settings.time_limit_s:
+                break
+        return result(False, R.VERIFICATION_FAILED, attempts=attempt, verification_time_s=verification_time)

@@ -164,8 +164,25 @@ class PlanningWorld:
         obstacles_a/_b: moving-obstacle positions at the two ends (None: absent); the
         obstacles are interpolated along with the arm, giving a space-time check.
         """
+        return self._sampled_edge_free(qa, qb, obstacles_a, obstacles_b, 1.0)
+
+    def edge_screen(self, qa, qb, obstacles_a=None, obstacles_b=None, coarseness: float = 3.0) -> bool:
+        """A cheaper, NOT certified check of qa -> qb: samples `coarseness` times sparser.
+
+        Every sample still keeps the clearance margin, so a False is a real conflict (the
+        edge holds a configuration closer than the margin) while a True is only likely:
+        a thin obstacle may pass between samples. Planners use it to prune; a path built
+        from screened edges must pass `edge_free` on every segment before it is returned.
+        """
+        if not (math.isfinite(coarseness) and coarseness >= 1.0):
+            raise ValueError(f"coarseness must be >= 1, got {coarseness!r}")
+        return self._sampled_edge_free(qa, qb, obstacles_a, obstacles_b, coarseness)
+
+    def _sampled_edge_free(self, qa, qb, obstacles_a, obstacles_b, coarseness: float) -> bool:
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         intervals = self.edge_samples(qa, qb, obstacles_a, obstacles_b)
+        if coarseness > 1.0:
+            intervals = max(1, math.ceil(intervals / coarseness))
         self.samples_checked += intervals + 1
         full_a = self.full_configuration(qa, obstacles_a)
         full_b = self.full_configuration(qb, obstacles_b if obstacles_b is not None else obstacles_a)
@@ -174,8 +191,9 @@ class PlanningWorld:
             # Only the obstacles move: Drake's arm-weighted metric sees a zero-length edge.
             samples = [full_a + (full_b - full_a) * s for s in np.linspace(0.0, 1.0, intervals + 1)]
             return bool(all(self.checker.CheckConfigsCollisionFree(samples)))
-        # Drake samples ceil(distance / step) intervals; make that exactly `intervals`.
-        self.checker.set_edge_step_size(arm_distance / intervals * (1.0 - 1e-9))
+        # Drake samples ceil(distance / step) equal intervals; make that exactly `intervals`
+        # (a step a hair longer than distance / intervals: shorter would add one more).
+        self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
         return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
 
     def colliding_pairs(self, q_arm, obstacle_positions=None) -> list[tuple[str, str]]:

@@ -119,3 +119,39 @@ def test_moving_obstacle_snapshot_is_planned_around(ik):
     assert result.solved
     for a, b in zip(result.path[:-1], result.path[1:]):
         assert world.edge_free(a, b, snapshot, snapshot)
+
+
+def test_a_screened_path_through_a_thin_plate_is_never_returned(ik):
+    # The straight edge crosses a 2 mm plate; screening it at its two ends only lets the
+    # planner connect straight through. Certification must refuse that path, and the
+    # final certified attempt must plan around the plate.
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    start = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    goal = start.copy()
+    goal[0] = -0.6
+    settings = PlannerSettings(name="RRTConnect", time_limit_s=10.0, screen_coarseness=1e6, screened_attempts=2)
+    result = MotionPlanner(world, settings, ik).plan(start, goal)
+    assert result.solved, result.reason
+    assert result.attempts == 3
+    _assert_valid_path(world, result, start, goal)
+    assert not world.edge_free(start, goal)
+
+
+def test_screened_planning_returns_certified_paths_on_the_seed_query(wall_world, seed_query, ik):
+    start, goal = seed_query
+    planner = MotionPlanner(wall_world, PlannerSettings(name="RRTConnect", screen_coarseness=3.0), ik)
+    for _ in range(10):
+        result = planner.plan(start, goal)
+        _assert_valid_path(wall_world, result, start, goal)
+        # Re-checked without the margin every 0.01 rad: no sample collides.
+        for a, b in zip(result.path[:-1], result.path[1:]):
+            steps = max(1, int(np.ceil(np.max(np.abs(b - a)) / 0.01)))
+            assert all(wall_world.config_free(a + (b - a) * s) for s in np.linspace(0, 1, steps + 1))
+
+
+def test_invalid_screening_settings_are_rejected():
+    with pytest.raises(RminiUserError, match="screen_coarseness"):
+        PlannerSettings(screen_coarseness=0.5).validate()
+    with pytest.raises(RminiUserError, match="screened_attempts"):
+        PlannerSettings(screened_attempts=-1).validate()

@@ -85,3 +85,19 @@ def test_moving_obstacle_is_part_of_the_configuration(kinematics):
 def test_non_positive_margin_is_rejected():
     with pytest.raises(RminiUserError, match="margin"):
         PlanningWorld(settings=CollisionSettings(margin=0.0))
+
+
+def test_screened_edge_is_sparser_and_can_miss_what_certification_catches(kinematics):
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -0.6
+    before = world.samples_checked
+    assert world.edge_screen(qa, qb, coarseness=1e6)  # endpoints only: the plate slips through
+    assert world.samples_checked - before == 2
+    assert not world.edge_free(qa, qb)
+    # A screen rejects only for a real conflict: a sample closer than the margin.
+    assert not world.edge_screen(qa, qb, coarseness=1.0)
+    with pytest.raises(ValueError, match="coarseness"):
+        world.edge_screen(qa, qb, coarseness=0.5)
