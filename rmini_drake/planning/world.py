@@ -57,6 +57,12 @@ class CollisionSettings:
     # point motion apart, which certifies them collision-free.
     margin: float = 0.015
     parallelism: bool = True  # batched checks use all cores
+    # One edge's samples on all cores too. Off by default: a planning query checks many
+    # short edges, where the threads' start-up eats most of the gain (1.4x on 10-sample
+    # edges, quiet 2-core machine), and when another process holds a core each parallel
+    # edge waits for a descheduled thread: RRTConnect's median went from 26 ms (serial)
+    # to 270 ms (parallel) in the same run on this shared machine.
+    parallel_edges: bool = False
 
     def validate(self, where: str = "collision") -> CollisionSettings:
         if not (math.isfinite(self.margin) and self.margin > 0):
@@ -190,11 +196,14 @@ class PlanningWorld:
         if arm_distance < 1e-9:
             # Only the obstacles move: Drake's arm-weighted metric sees a zero-length edge.
             samples = [full_a + (full_b - full_a) * s for s in np.linspace(0.0, 1.0, intervals + 1)]
-            return bool(all(self.checker.CheckConfigsCollisionFree(samples)))
+            return bool(all(self.checker.CheckConfigsCollisionFree(
+                samples, parallelize=Parallelism.Max() if self.settings.parallel_edges else Parallelism(1))))
         # Drake samples ceil(distance / step) equal intervals; make that exactly `intervals`
         # (a step a hair longer than distance / intervals: shorter would add one more).
         self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
-        return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+        if self.settings.parallel_edges:
+            return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+        return bool(self.checker.CheckEdgeCollisionFree(full_a, full_b))
 
     def colliding_pairs(self, q_arm, obstacle_positions=None) -> list[tuple[str, str]]:
         """Names of the geometry pairs in contact at q (for error messages and tests)."""
