@@ -14,9 +14,20 @@ def test_bench_compares_with_mplib_on_the_same_queries(tmp_path):
     assert result.returncode == 0, result.stderr
     summary = (out / "summary.md").read_text()
     assert "Peer: mplib 0.2.1 (RRTConnect)" in summary
-    assert "ratio of medians (mplib / ours)" in summary
+    assert "ratio of medians (mplib / ours) against mplib's fastest setting" in summary
     rows = (out / "bench.csv").read_text().splitlines()
-    assert sum(line.startswith("mplib:RRTConnect,") for line in rows) == 3
+    # Every setting ran the same 3 queries: plan_qpos's range 0.1 and OMPL's default, each
+    # with and without simplification.
+    from rmini_drake.benchmarks.mplib_peer import PEER_SETTINGS
+    for setting in PEER_SETTINGS:
+        assert f"| {setting.label}" in summary
+        assert sum(line.startswith(f"mplib:RRTConnect [{setting.label}],") for line in rows) == 3
+    import json
+    peer = json.loads((out / "bench.json").read_text())["peer"]
+    fastest = min(peer["settings"], key=lambda r: r["median_s"])
+    assert peer["fastest"] == fastest["label"] and peer["median_s"] == fastest["median_s"]
+    assert {r["rrt_range"] for r in peer["settings"]} == {0.1, 0.0}
+    assert {r["simplify"] for r in peer["settings"]} == {True, False}
 
 
 def test_missing_peer_environment_is_a_clear_error(tmp_path):

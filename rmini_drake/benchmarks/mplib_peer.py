@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import subprocess
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -25,9 +26,51 @@ PEER_PYTHON = REPO_ROOT / ".venv-mplib" / "bin" / "python"
 RUNNER = Path(__file__).with_name("mplib_peer_runner.py")
 
 
+@dataclass(frozen=True)
+class PeerSetting:
+    """One way of calling mplib: RRTConnect's range (0: OMPL's default) and simplification."""
+
+    label: str
+    rrt_range: float
+    simplify: bool
+
+
+# What a user of mplib could pick: `Planner.plan_qpos`'s range 0.1 (what its docs and
+# examples use) or OMPL's default range (mplib calls setRange only for a positive range:
+# 20 % of the space's extent), each with and without mplib's path simplification. The
+# comparison is against the fastest of them, measured in the same run.
+PEER_SETTINGS = (
+    PeerSetting("range 0.1; simplify (plan_qpos)", 0.1, True),
+    PeerSetting("range 0.1; no simplify", 0.1, False),
+    PeerSetting("OMPL default range; simplify", 0.0, True),
+    PeerSetting("OMPL default range; no simplify", 0.0, False),
+)
+
+
+def run_mplib_peer_settings(problem: PlanningProblem, planner: str, queries: int, time_limit_s: float,
+                            seed: int, settings: tuple[PeerSetting, ...] = PEER_SETTINGS,
+                            python: Path = PEER_PYTHON) -> dict:
+    """Runs the peer once per setting; returns the fastest run's result (by median) with
+    every run under "settings" (each with its "label") and the fastest's label under "fastest"."""
+    runs = []
+    for setting in settings:
+        run = run_mplib_peer(problem, planner, queries, time_limit_s, seed, python=python,
+                             rrt_range=setting.rrt_range, simplify=setting.simplify)
+        runs.append({**run, "label": setting.label})
+    usable = [r for r in runs if not r.get("error") and r.get("median_s") is not None]
+    if not usable:
+        return {**runs[0], "settings": runs, "fastest": None}
+    fastest = min(usable, key=lambda r: r["median_s"])
+    return {**fastest, "settings": runs, "fastest": fastest["label"]}
+
+
 def run_mplib_peer(problem: PlanningProblem, planner: str, queries: int, time_limit_s: float,
-                   seed: int, python: Path = PEER_PYTHON) -> dict:
-    """Runs the peer; returns its result.json (rows, median_s, p95_s, resolution facts...)."""
+                   seed: int, python: Path = PEER_PYTHON, rrt_range: float | None = None,
+                   simplify: bool = True) -> dict:
+    """Runs the peer; returns its result.json (rows, median_s, p95_s, resolution facts...).
+
+    rrt_range: None keeps the runner's default (0.1, as `plan_qpos`); 0 is OMPL's default.
+    """
     if not Path(python).exists():
         raise RminiUserError(f"mplib peer environment not found ({python}): run `make peer-env` first")
     boxes = []
@@ -41,7 +84,9 @@ def run_mplib_peer(problem: PlanningProblem, planner: str, queries: int, time_li
              "planner": planner, "queries": queries, "time_limit_s": time_limit_s, "seed": seed,
              "start": np.asarray(problem.start_q).tolist(), "goal": np.asarray(problem.goal_q).tolist(),
              "boxes": boxes, "floor": {"size": list(FLOOR_SIZE), "pose": [0, 0, 0, 1, 0, 0, -FLOOR_SIZE[2] / 2]},
-             "resolution": None, "simplify": True}
+             "resolution": None, "simplify": bool(simplify)}
+    if rrt_range is not None:
+        query["rrt_range"] = float(rrt_range)
     with tempfile.TemporaryDirectory(prefix="rmini_mplib_") as tmp:
         query_path, result_path = Path(tmp) / "query.json", Path(tmp) / "result.json"
         query_path.write_text(json.dumps(query))

@@ -231,7 +231,8 @@ def run(query: dict) -> tuple[dict, int]:
         "simplify": bool(query.get("simplify", True)),
         "rrt_range": float(query.get("rrt_range", DEFAULT_RRT_RANGE)),
         "rrt_range_note": ("RRTConnect's maximum step (OMPL setRange), an L1 joint-space "
-                           "distance in rad (sum of |dq_i|: the compound space's metric)"),
+                           "distance in rad (sum of |dq_i|: the compound space's metric); "
+                           "0 leaves OMPL's default (mplib sets the range only when positive)"),
         "timed_call": "planner.planner.plan (OMPLPlanner.plan: solve + simplify), no TOPP",
         "dense_check_step_rad": DENSE_CHECK_STEP_RAD,
         "rows": [],

@@ -138,22 +138,50 @@ def format_summary(report: BenchmarkReport) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _peer_runs(peer: dict) -> list[dict]:
+    """Every peer run of the report (one per setting; a single run from an older report)."""
+    return [r for r in peer.get("settings", [peer]) if not r.get("error")]
+
+
+def _peer_name(peer: dict, run: dict) -> str:
+    label = run.get("label")
+    return f"mplib:{peer.get('planner')}" + (f" [{label}]" if label else "")
+
+
 def format_peer(report: BenchmarkReport) -> list[str]:
     peer = report.peer
     lines = [f"## Peer: mplib {peer.get('mplib_version')} ({peer.get('planner')}), same queries, same run", ""]
-    if peer.get("error"):
+    if peer.get("error") and not _peer_runs(peer):
         return lines + [f"Not available: {peer['error']}"]
     ours = next((f for f in report.figures if f.planner == peer.get("planner")), None)
-    solved = sum(r["solved"] for r in peer["rows"])
-    lines += [f"- mplib: {solved}/{len(peer['rows'])} solved, median {_ms(peer['median_s'])} ms, "
-              f"p95 {_ms(peer['p95_s'])} ms; {peer.get('paths_colliding_when_densely_checked')} of its "
-              f"paths collide when re-checked every {peer.get('dense_check_step_rad')} rad.",
+    lines += ["mplib's time is its `OMPLPlanner.plan` call (solve + its simplification when on, no "
+              "re-verification); ours includes simplification and certification of the returned path. "
+              "Ratio > 1: ours faster.", "",
+              "| mplib setting | rrt_range | simplify | success | median ms | p95 ms | paths colliding at "
+              f"{peer.get('dense_check_step_rad')} rad | median ratio (mplib / ours) | p95 ratio |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for run in peer.get("settings", [peer]):
+        if run.get("error"):
+            lines.append(f"| {run.get('label', '-')} | - | - | - | - | - | - | - | not available: {run['error']} |")
+            continue
+        solved = sum(r["solved"] for r in run["rows"])
+        ratio = p95_ratio = "-"
+        if ours is not None and ours.median_s and run.get("median_s"):
+            ratio = f"{run['median_s'] / ours.median_s:.2f}x"
+            p95_ratio = f"{run['p95_s'] / ours.p95_s:.2f}x"
+        fastest = " (fastest)" if run.get("label") and run.get("label") == peer.get("fastest") else ""
+        range_text = "OMPL default" if not run.get("rrt_range") else f"{run['rrt_range']:g}"
+        lines.append(f"| {run.get('label', '-')}{fastest} | {range_text} | {run.get('simplify')} | "
+                     f"{solved}/{len(run['rows'])} | {_ms(run['median_s'])} | {_ms(run['p95_s'])} | "
+                     f"{run.get('paths_colliding_when_densely_checked')} | {ratio} | {p95_ratio} |")
+    lines += ["",
               f"- mplib's resolution: OMPL's default 1 % of each joint's range per check "
               f"(up to {peer.get('resolution_max_euclidean_step_rad', float('nan')):.3f} rad Euclidean "
               f"between checks), no padding; ours: certified, <= {2 * report.margin_m:.3f} m of point "
-              f"motion between checks with a {report.margin_m} m margin."]
+              f"motion between checks with a {report.margin_m} m margin (0 paths can collide)."]
     if ours is not None and ours.median_s and peer.get("median_s"):
-        lines.append(f"- ratio of medians (mplib / ours): {peer['median_s'] / ours.median_s:.1f}x")
+        lines.append(f"- ratio of medians (mplib / ours) against mplib's fastest setting "
+                     f"({peer.get('fastest') or 'the only one'}): {peer['median_s'] / ours.median_s:.2f}x")
     return lines
 
 
@@ -163,12 +191,13 @@ def _write_csv(report: BenchmarkReport, path: Path) -> None:
     writer.writeheader()
     for row in report.rows:
         writer.writerow({k: row[k] for k in CSV_COLUMNS})
-    if report.peer and not report.peer.get("error"):
-        for row in report.peer["rows"]:
-            writer.writerow({"planner": f"mplib:{report.peer['planner']}", "query": row["query"],
-                             "solved": row["solved"], "planning_time_s": row["planning_time_s"],
-                             "path_length_rad": row["path_length_rad"], "waypoints": row["waypoints"],
-                             "collision_checks": "", "reason": row.get("status", "")})
+    if report.peer:
+        for run in _peer_runs(report.peer):
+            for row in run["rows"]:
+                writer.writerow({"planner": _peer_name(report.peer, run), "query": row["query"],
+                                 "solved": row["solved"], "planning_time_s": row["planning_time_s"],
+                                 "path_length_rad": row["path_length_rad"], "waypoints": row["waypoints"],
+                                 "collision_checks": "", "reason": row.get("status", "")})
     atomic_write_text(path, buffer.getvalue())
 
 
@@ -181,9 +210,10 @@ def _write_plot(report: BenchmarkReport, path: Path) -> None:
     for f in report.figures:
         labels.append(f.planner)
         data.append([r["planning_time_s"] for r in report.rows if r["planner"] == f.planner])
-    if report.peer and not report.peer.get("error"):
-        labels.append(f"mplib {report.peer['planner']}")
-        data.append([r["planning_time_s"] for r in report.peer["rows"]])
+    if report.peer:
+        for run in _peer_runs(report.peer):
+            labels.append(_peer_name(report.peer, run))
+            data.append([r["planning_time_s"] for r in run["rows"]])
     fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(labels)), 4.5))
     ax.boxplot(data, showfliers=True)
     ax.set_xticks(range(1, len(labels) + 1), labels, rotation=30, ha="right")

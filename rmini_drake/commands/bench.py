@@ -24,7 +24,8 @@ def add_parser(subparsers):
     parser.add_argument("--output", type=Path, default=Path("results/bench"),
                         help="output folder (default results/bench)")
     parser.add_argument("--peer", choices=["mplib"], default=None,
-                        help="also plan the same queries with a peer library (needs `make peer-env`)")
+                        help="also plan the same queries with a peer library, at each of its settings "
+                             "(needs `make peer-env`)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
@@ -45,9 +46,9 @@ def run(args) -> int:
     report = run_planner_benchmark(scenario, planners, args.queries, time_limit, seed,
                                    progress=not args.no_progress)
     if args.peer == "mplib":
-        from rmini_drake.benchmarks.mplib_peer import run_mplib_peer
-        report.peer = run_mplib_peer(build_planning_problem(scenario), "RRTConnect", args.queries,
-                                     time_limit, seed)
+        from rmini_drake.benchmarks.mplib_peer import run_mplib_peer_settings
+        report.peer = run_mplib_peer_settings(build_planning_problem(scenario), "RRTConnect", args.queries,
+                                              time_limit, seed)
     summary = write_report(report, args.output)
     print(summary.read_text())
     print(f"wrote {args.output}/bench.csv, bench.json, bench.png and {summary}")
