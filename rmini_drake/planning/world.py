@@ -182,7 +182,29 @@ class PlanningWorld:
         """
         if not (math.isfinite(coarseness) and coarseness >= 1.0):
             raise ValueError(f"coarseness must be >= 1, got {coarseness!r}")
+        if not self._probes_free(qa, qb, obstacles_a, obstacles_b, coarseness):
+            return False
         return self._sampled_edge_free(qa, qb, obstacles_a, obstacles_b, coarseness)
+
+    def _probes_free(self, qa, qb, obstacles_a, obstacles_b, coarseness: float) -> bool:
+        """Checks an edge's midpoint, then its quarter points, before sweeping it end to end.
+
+        Drake's edge check walks from qa and stops at the first conflict; an edge the
+        planner proposes usually reaches an obstacle far from its start, so probing in
+        bisection order rejects most colliding edges after a sample or two.
+        """
+        qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
+        intervals = math.ceil(self.edge_samples(qa, qb, obstacles_a, obstacles_b) / coarseness)
+        fractions = (0.5, 0.25, 0.75) if intervals >= 8 else (0.5,) if intervals >= 4 else ()
+        if not fractions:
+            return True
+        full_a = self.full_configuration(qa, obstacles_a)
+        full_b = self.full_configuration(qb, obstacles_b if obstacles_b is not None else obstacles_a)
+        for s in fractions:
+            self.samples_checked += 1
+            if not self.checker.CheckConfigCollisionFree(full_a + (full_b - full_a) * s):
+                return False
+        return True
 
     def _sampled_edge_free(self, qa, qb, obstacles_a, obstacles_b, coarseness: float) -> bool:
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)

@@ -101,3 +101,16 @@ def test_screened_edge_is_sparser_and_can_miss_what_certification_catches(kinema
     assert not world.edge_screen(qa, qb, coarseness=1.0)
     with pytest.raises(ValueError, match="coarseness"):
         world.edge_screen(qa, qb, coarseness=0.5)
+
+
+def test_screen_probes_the_middle_of_an_edge_first(kinematics):
+    # The plate sits halfway along the edge: the midpoint probe rejects it at once.
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -0.6
+    assert world.edge_samples(qa, qb) > 8
+    before = world.samples_checked
+    assert not world.edge_screen(qa, qb, coarseness=1.0)
+    assert world.samples_checked - before == 1
