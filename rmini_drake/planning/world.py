@@ -90,6 +90,8 @@ class PlanningWorld:
         self.settings = settings.validate()
         self.displacement_bounds = joint_displacement_bounds(description or load_robot_description())
         self.samples_checked = 0  # configurations checked by edge_free / edges_free
+        # Edges (checker configurations at both ends) whose screen passed -> its intervals.
+        self._screened: dict[tuple[bytes, bytes], int] = {}
         self.static_obstacles = list(static_obstacles)
         self.moving_obstacles = list(moving_obstacles)
         builder = RobotDiagramBuilder(time_step=0.0)
@@ -220,12 +222,39 @@ class PlanningWorld:
             samples = [full_a + (full_b - full_a) * s for s in np.linspace(0.0, 1.0, intervals + 1)]
             return bool(all(self.checker.CheckConfigsCollisionFree(
                 samples, parallelize=Parallelism.Max() if self.settings.parallel_edges else Parallelism(1))))
+        if coarseness == 1.0:
+            screened = self._screened.get((full_a.tobytes(), full_b.tobytes()),
+                                          self._screened.get((full_b.tobytes(), full_a.tobytes())))
+            if screened is not None and intervals > screened:
+                return self._complete_screened_edge(full_a, full_b, intervals, screened)
         # Drake samples ceil(distance / step) equal intervals; make that exactly `intervals`
         # (a step a hair longer than distance / intervals: shorter would add one more).
         self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
         if self.settings.parallel_edges:
-            return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
-        return bool(self.checker.CheckEdgeCollisionFree(full_a, full_b))
+            free = bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+        else:
+            free = bool(self.checker.CheckEdgeCollisionFree(full_a, full_b))
+        if free and coarseness > 1.0 and intervals > 1:
+            if len(self._screened) > 20000:
+                self._screened.clear()
+            self._screened[(full_a.tobytes(), full_b.tobytes())] = intervals
+        return free
+
+    def _complete_screened_edge(self, full_a, full_b, intervals: int, screened: int) -> bool:
+        """Certifies an edge whose `screened` equal intervals already passed a screen.
+
+        The certified sampling is refined to screened * ceil(intervals / screened) equal
+        intervals (at least `intervals`, so no coarser than the certificate needs), whose
+        every ceil(intervals / screened)-th sample is one the screen checked in this world
+        with the same margin; only the others are checked now.
+        """
+        step = math.ceil(intervals / screened)
+        total = screened * step
+        fractions = [j / total for j in range(1, total) if j % step]
+        self.samples_checked += len(fractions) - (intervals + 1)  # the caller counted intervals + 1
+        samples = [full_a + (full_b - full_a) * s for s in fractions]
+        return bool(all(self.checker.CheckConfigsCollisionFree(
+            samples, parallelize=Parallelism.Max() if self.settings.parallel_edges else Parallelism(1))))
 
     def colliding_pairs(self, q_arm, obstacle_positions=None) -> list[tuple[str, str]]:
         """Names of the geometry pairs in contact at q (for error messages and tests)."""

@@ -114,3 +114,23 @@ def test_screen_probes_the_middle_of_an_edge_first(kinematics):
     before = world.samples_checked
     assert not world.edge_screen(qa, qb, coarseness=1.0)
     assert world.samples_checked - before == 1
+
+
+def test_certifying_a_screened_edge_checks_only_the_samples_the_screen_skipped(kinematics):
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    qa = np.array([1.8, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -1.8
+    dense = world.edge_samples(qa, qb)
+    coarseness = dense / 3.0 * (1 + 1e-9)  # three intervals: too few to probe, and the plate slips between them
+    assert world.edge_screen(qa, qb, coarseness=coarseness)
+    before = world.samples_checked
+    assert not world.edge_free(qa, qb)  # the refinement still catches the plate
+    total = 3 * int(np.ceil(dense / 3))
+    assert total >= dense and world.samples_checked - before == total - 3
+    # The reverse edge reuses the same screen; a free screened edge is certified free.
+    assert not world.edge_free(qb, qa)
+    qc = qa.copy()
+    qc[0] = 2.6
+    assert world.edge_screen(qa, qc, coarseness=2.0) and world.edge_free(qa, qc)
