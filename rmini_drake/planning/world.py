@@ -179,29 +179,23 @@ class PlanningWorld:
 
         Every sample still keeps the clearance margin, so a False is a real conflict (the
         edge holds a configuration closer than the margin) while a True is only likely:
-        a thin obstacle may pass between samples. Planners use it to prune; a path built
-        from screened edges must pass `edge_free` on every segment before it is returned.
+        a thin obstacle may pass between samples. qa is taken as already checked (a
+        planner's edges start at states it has validated) and is not checked again.
+        Planners use screens to prune; a path built from screened edges must pass
+        `edge_free` on every segment before it is returned.
         """
         if not (math.isfinite(coarseness) and coarseness >= 1.0):
             raise ValueError(f"coarseness must be >= 1, got {coarseness!r}")
-        if not self._probes_free(qa, qb, obstacles_a, obstacles_b, coarseness):
-            return False
         return self._sampled_edge_free(qa, qb, obstacles_a, obstacles_b, coarseness)
 
-    def _probes_free(self, qa, qb, obstacles_a, obstacles_b, coarseness: float) -> bool:
-        """Checks an edge's midpoint, then its quarter points, before sweeping it end to end.
+    def _probes_free(self, full_a, full_b, intervals: int) -> bool:
+        """Checks a screened edge's midpoint, then its quarter points, before sweeping it.
 
         Drake's edge check walks from qa and stops at the first conflict; an edge the
         planner proposes usually reaches an obstacle far from its start, so probing in
         bisection order rejects most colliding edges after a sample or two.
         """
-        qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
-        intervals = math.ceil(self.edge_samples(qa, qb, obstacles_a, obstacles_b) / coarseness)
         fractions = (0.5, 0.25, 0.75) if intervals >= 8 else (0.5,) if intervals >= 4 else ()
-        if not fractions:
-            return True
-        full_a = self.full_configuration(qa, obstacles_a)
-        full_b = self.full_configuration(qb, obstacles_b if obstacles_b is not None else obstacles_a)
         for s in fractions:
             self.samples_checked += 1
             if not self.checker.CheckConfigCollisionFree(full_a + (full_b - full_a) * s):
@@ -211,46 +205,60 @@ class PlanningWorld:
     def _sampled_edge_free(self, qa, qb, obstacles_a, obstacles_b, coarseness: float) -> bool:
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         intervals = self.edge_samples(qa, qb, obstacles_a, obstacles_b)
-        if coarseness > 1.0:
+        screening = coarseness > 1.0
+        if screening:
             intervals = max(1, math.ceil(intervals / coarseness))
-        self.samples_checked += intervals + 1
         full_a = self.full_configuration(qa, obstacles_a)
         full_b = self.full_configuration(qb, obstacles_b if obstacles_b is not None else obstacles_a)
         arm_distance = float(np.linalg.norm(qb - qa))
         if arm_distance < 1e-9:
             # Only the obstacles move: Drake's arm-weighted metric sees a zero-length edge.
+            self.samples_checked += intervals + 1
             samples = [full_a + (full_b - full_a) * s for s in np.linspace(0.0, 1.0, intervals + 1)]
             return bool(all(self.checker.CheckConfigsCollisionFree(
                 samples, parallelize=Parallelism.Max() if self.settings.parallel_edges else Parallelism(1))))
-        if coarseness == 1.0:
-            screened = self._screened.get((full_a.tobytes(), full_b.tobytes()),
-                                          self._screened.get((full_b.tobytes(), full_a.tobytes())))
+        if screening:
+            if not self._probes_free(full_a, full_b, intervals):
+                return False
+            self.samples_checked += intervals
+            if intervals == 1:
+                return bool(self.checker.CheckConfigCollisionFree(full_b))
+            # Sweep from the first sample after qa: intervals - 1 equal intervals to qb.
+            sweep_a = full_a + (full_b - full_a) / intervals
+            self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
+            free = bool(self._edge_check(sweep_a, full_b))
+            if free:
+                if len(self._screened) > 20000:
+                    self._screened.clear()
+                self._screened[(full_a.tobytes(), full_b.tobytes())] = intervals
+            return free
+        self.samples_checked += intervals + 1
+        key_a, key_b = full_a.tobytes(), full_b.tobytes()
+        for start, end, key in ((full_a, full_b, (key_a, key_b)), (full_b, full_a, (key_b, key_a))):
+            screened = self._screened.get(key)
             if screened is not None and intervals > screened:
-                return self._complete_screened_edge(full_a, full_b, intervals, screened)
+                return self._complete_screened_edge(start, end, intervals, screened)
         # Drake samples ceil(distance / step) equal intervals; make that exactly `intervals`
         # (a step a hair longer than distance / intervals: shorter would add one more).
         self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
+        return self._edge_check(full_a, full_b)
+
+    def _edge_check(self, full_a, full_b) -> bool:
         if self.settings.parallel_edges:
-            free = bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
-        else:
-            free = bool(self.checker.CheckEdgeCollisionFree(full_a, full_b))
-        if free and coarseness > 1.0 and intervals > 1:
-            if len(self._screened) > 20000:
-                self._screened.clear()
-            self._screened[(full_a.tobytes(), full_b.tobytes())] = intervals
-        return free
+            return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+        return bool(self.checker.CheckEdgeCollisionFree(full_a, full_b))
 
     def _complete_screened_edge(self, full_a, full_b, intervals: int, screened: int) -> bool:
-        """Certifies an edge whose `screened` equal intervals already passed a screen.
+        """Certifies an edge a -> b whose `screened` equal intervals already passed a screen.
 
         The certified sampling is refined to screened * ceil(intervals / screened) equal
         intervals (at least `intervals`, so no coarser than the certificate needs), whose
-        every ceil(intervals / screened)-th sample is one the screen checked in this world
-        with the same margin; only the others are checked now.
+        every ceil(intervals / screened)-th sample after a is one the screen checked in
+        this world with the same margin; only the others, and a, are checked now.
         """
         step = math.ceil(intervals / screened)
         total = screened * step
-        fractions = [j / total for j in range(1, total) if j % step]
+        fractions = [j / total for j in range(total) if j % step or j == 0]
         self.samples_checked += len(fractions) - (intervals + 1)  # the caller counted intervals + 1
         samples = [full_a + (full_b - full_a) * s for s in fractions]
         return bool(all(self.checker.CheckConfigsCollisionFree(

@@ -95,7 +95,7 @@ def test_screened_edge_is_sparser_and_can_miss_what_certification_catches(kinema
     qb[0] = -0.6
     before = world.samples_checked
     assert world.edge_screen(qa, qb, coarseness=1e6)  # endpoints only: the plate slips through
-    assert world.samples_checked - before == 2
+    assert world.samples_checked - before == 1  # qb only: a screen takes qa as checked
     assert not world.edge_free(qa, qb)
     # A screen rejects only for a real conflict: a sample closer than the margin.
     assert not world.edge_screen(qa, qb, coarseness=1.0)
@@ -112,7 +112,7 @@ def test_screen_probes_the_middle_of_an_edge_first(kinematics):
     qb[0] = -0.6
     assert world.edge_samples(qa, qb) > 8
     before = world.samples_checked
-    assert not world.edge_screen(qa, qb, coarseness=1.0)
+    assert not world.edge_screen(qa, qb, coarseness=1.5)
     assert world.samples_checked - before == 1
 
 
@@ -128,7 +128,8 @@ def test_certifying_a_screened_edge_checks_only_the_samples_the_screen_skipped(k
     before = world.samples_checked
     assert not world.edge_free(qa, qb)  # the refinement still catches the plate
     total = 3 * int(np.ceil(dense / 3))
-    assert total >= dense and world.samples_checked - before == total - 3
+    # qa is checked now (a screen takes its start as checked), qb and the thirds were screened.
+    assert total >= dense and world.samples_checked - before == total - 2
     # The reverse edge reuses the same screen; a free screened edge is certified free.
     assert not world.edge_free(qb, qa)
     qc = qa.copy()
