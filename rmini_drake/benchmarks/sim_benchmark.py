@@ -93,6 +93,8 @@ def run_sim_benchmark(scenario: LoadedScenario, seed: int, stop_on_collision: bo
     report = {"scenario": scenario.spec.name, "seed": seed, "stop_on_first_collision": stop_on_collision,
               "simulated_s": summary.duration_run_s, "wall_s": wall, "real_time_factor": summary.duration_run_s / wall,
               "legs_completed": summary.legs_completed, "legs_failed": summary.legs_failed,
+              "leg_planning_median_s": summary.planning_time_median_s,
+              "leg_planning_p95_s": summary.planning_time_p95_s,
               "collided": summary.collided, "time_to_first_collision_s": summary.time_to_first_collision_s,
               "profiled_wall_s": profiled_wall, "parts_profiled_s": parts, "station_baseline_s": baseline,
               "ratio_full_over_station": wall / baseline if baseline > 0 else None,
@@ -102,12 +104,18 @@ def run_sim_benchmark(scenario: LoadedScenario, seed: int, stop_on_collision: bo
     return report
 
 
+def _ms(seconds: float | None) -> str:
+    return "-" if seconds is None else f"{1e3 * seconds:.1f}"
+
+
 def format_report(report: dict) -> str:
     lines = [f"Simulation benchmark: {report['scenario']} (seed {report['seed']}), "
              f"{report['simulated_s']:.1f} s simulated in {report['wall_s']:.1f} s of wall time: "
              f"{report['real_time_factor']:.1f}x real time"
              + ("" if report["stop_on_first_collision"] else " (collisions do not stop the run)"),
-             f"  legs completed {report['legs_completed']}, failed {report['legs_failed']}", "",
+             f"  legs completed {report['legs_completed']}, failed {report['legs_failed']}; leg planning "
+             f"(wall time per leg, plain run) median {_ms(report.get('leg_planning_median_s'))} ms, "
+             f"p95 {_ms(report.get('leg_planning_p95_s'))} ms", "",
              f"  where the time goes (a second run under cProfile: {report['profiled_wall_s']:.1f} s)",
              f"  {'':60s} {'s':>8s} {'share':>7s}"]
     for label, seconds in sorted(report["parts_profiled_s"].items(), key=lambda kv: -kv[1]):
