@@ -35,6 +35,16 @@ JOINT_SPACE_PLANNERS = ("RRT", "RRTConnect", "PRM", "PRMstar", "RRTstar", "KPIEC
                         "AORRTC")
 
 
+# How much sparser than certified the edges a planner sees are sampled, by planner.
+# Measured on the seed query in one run (medians, loaded 2-core machine): RRT grows a
+# large tree of which only a few edges end on the path, so it gains most from sparse
+# screens (coarseness 3: 594 ms, 10: 222-247 ms, 20: 284 ms, 40: every screened path
+# failed certification); RRTConnect and PRM gain nothing beyond 3 (RRTConnect 3 / 6 /
+# 10: 18.8 / 18.3 / 20.4 ms, with 0 / 1 / 17 of 50 paths planned again).
+DEFAULT_SCREEN_COARSENESS = {"RRT": 10.0}
+FALLBACK_SCREEN_COARSENESS = 3.0
+
+
 @dataclass(frozen=True)
 class PlannerSettings:
     name: str = "RRTConnect"
@@ -47,8 +57,9 @@ class PlannerSettings:
     # samples this many times sparser than certified (`PlanningWorld.edge_screen`); only
     # the returned path is certified. A path that fails certification is planned again
     # (`screened_attempts` times in all), then once more with certified edges throughout.
-    # 1 certifies every edge the planner looks at (the behaviour before lazy checking).
-    screen_coarseness: float = 3.0
+    # 1 certifies every edge the planner looks at (the behaviour before lazy checking);
+    # 0 takes the planner's default (`DEFAULT_SCREEN_COARSENESS`).
+    screen_coarseness: float = 0.0
     screened_attempts: int = 2
 
     def validate(self, where: str = "planner") -> PlannerSettings:
@@ -56,8 +67,9 @@ class PlannerSettings:
             raise RminiUserError(f"{where}.time_limit_s: must be positive, got {self.time_limit_s!r}")
         if not (math.isfinite(self.range) and self.range >= 0):
             raise RminiUserError(f"{where}.range: must be >= 0, got {self.range!r}")
-        if not (math.isfinite(self.screen_coarseness) and self.screen_coarseness >= 1):
-            raise RminiUserError(f"{where}.screen_coarseness: must be >= 1, got {self.screen_coarseness!r}")
+        if not (math.isfinite(self.screen_coarseness) and (self.screen_coarseness >= 1 or self.screen_coarseness == 0)):
+            raise RminiUserError(f"{where}.screen_coarseness: must be >= 1 (or 0: the planner's default), "
+                                 f"got {self.screen_coarseness!r}")
         if self.screened_attempts < 0:
             raise RminiUserError(f"{where}.screened_attempts: must be >= 0, got {self.screened_attempts!r}")
         return self
@@ -184,8 +196,9 @@ class JointSpacePlanner:
         if not self.world.config_free(goal, obstacle_positions):
             return result(False, R.GOAL_IN_COLLISION)
         # Screened attempts first (cheap edges, certified result), then a certified one.
-        schedule = [self.settings.screen_coarseness] * self.settings.screened_attempts \
-            if self.settings.screen_coarseness > 1.0 else []
+        coarseness = self.settings.screen_coarseness or DEFAULT_SCREEN_COARSENESS.get(
+            self.settings.name, FALLBACK_SCREEN_COARSENESS)
+        schedule = [coarseness] * self.settings.screened_attempts if coarseness > 1.0 else []
         schedule.append(1.0)
         verification_time = 0.0
         for attempt, coarseness in enumerate(schedule, start=1):
