@@ -37,3 +37,18 @@ def test_same_seed_gives_the_same_paths(tmp_path):
     other, _ = _run(tmp_path, "other", seed=4, planners="RRTConnect,RRT,KPIECE1")
     assert paths(first) == paths(second)
     assert paths(first) != paths(other)
+
+
+def test_bench_before_plans_each_query_also_as_before_lazy_certification(tmp_path):
+    out = tmp_path / "before"
+    result = run_rmini("bench", SCENARIO, "--planners", "RRTConnect", "--queries", "2", "--before",
+                       "--no-progress", "--output", out)
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader((out / "bench.csv").open()))
+    assert [r["planner"] for r in rows] == ["RRTConnect"] * 2 + ["RRTConnect (before: every edge certified)"] * 2
+    assert all(r["solved"] == "True" for r in rows)
+    # Certifying every edge checks more configurations than screening them.
+    checks = {r["planner"]: int(r["collision_checks"]) for r in rows}
+    assert checks["RRTConnect"] < checks["RRTConnect (before: every edge certified)"]
+    summary = (out / "summary.md").read_text()
+    assert "Before / after, same run" in summary and "- RRTConnect: median" in summary

@@ -10,6 +10,7 @@ for, plans the same joint-space query in the same run.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
 import json
 import time
@@ -22,6 +23,8 @@ from tqdm import tqdm
 from rmini_drake.atomic_files import atomic_write, atomic_write_text
 from rmini_drake.paper import FIG5_MEAN_PLANNING_TIME_S
 from rmini_drake.planning.motion_planner import MotionPlanner, seed_ompl
+from rmini_drake.planning.task_space_rrt import TASK_SPACE_RRT
+from rmini_drake.planning.world import PlanningWorld
 from rmini_drake.scenario.loader import LoadedScenario, PlanningProblem, build_planning_problem
 
 CSV_COLUMNS = ("planner", "query", "solved", "planning_time_s", "path_length_rad", "waypoints",
@@ -80,8 +83,21 @@ def measure_checker_throughput(problem: PlanningProblem, count: int = 4000, seed
     return count / (time.perf_counter() - began)
 
 
+# The planner as it was before lazy certification, run beside ours by `--before`:
+# every edge a planner looks at certified, one edge's samples spread over all cores.
+BEFORE_SUFFIX = " (before: every edge certified)"
+
+
+def _before_world(world: PlanningWorld) -> PlanningWorld:
+    return PlanningWorld(world.static_obstacles, world.moving_obstacles,
+                         settings=dataclasses.replace(world.settings, parallel_edges=True))
+
+
 def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries: int,
-                          time_limit_s: float, seed: int, progress: bool = True) -> BenchmarkReport:
+                          time_limit_s: float, seed: int, progress: bool = True,
+                          before: bool = False) -> BenchmarkReport:
+    """Plans `queries` queries per planner; with `before`, each query is also planned, right
+    after ours, by the planner as it was before lazy certification (same process, same run)."""
     seed_ompl(seed)
     problem = build_planning_problem(scenario)
     probe = MotionPlanner(problem.world, scenario.planner_settings(planners[0], time_limit_s), problem.ik)
@@ -90,22 +106,30 @@ def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries
                              margin_m=problem.world.settings.margin, start_q=problem.start_q.tolist(),
                              goal_q=problem.goal_q.tolist(), goal_ik_time_s=goal_ik_time,
                              checker_configs_per_second=measure_checker_throughput(problem, seed=seed))
-    bar = tqdm(total=len(planners) * queries, desc="planning", unit="query", disable=not progress,
-               leave=False)
+    bar = tqdm(total=len(planners) * queries * (2 if before else 1), desc="planning", unit="query",
+               disable=not progress, leave=False)
+    before_world = _before_world(problem.world) if before and any(
+        n != TASK_SPACE_RRT for n in planners) else None
     for name in planners:
-        planner = MotionPlanner(problem.world, scenario.planner_settings(name, time_limit_s), problem.ik)
-        rows = []
+        settings = scenario.planner_settings(name, time_limit_s)
+        variants = [(name, MotionPlanner(problem.world, settings, problem.ik))]
+        if before_world is not None and name != TASK_SPACE_RRT:
+            old = dataclasses.replace(settings, screen_coarseness=1.0, screened_attempts=0)
+            variants.append((name + BEFORE_SUFFIX, MotionPlanner(before_world, old, problem.ik)))
+        rows: dict[str, list[dict]] = {label: [] for label, _ in variants}
         for query in range(queries):
-            bar.set_postfix_str(name)
-            result = planner.plan(problem.start_q, problem.goal)
-            rows.append({"planner": name, "query": query, "solved": result.solved,
-                         "planning_time_s": result.planning_time_s,
-                         "path_length_rad": result.path_length_rad if result.solved else None,
-                         "waypoints": result.waypoints, "collision_checks": result.collision_checks,
-                         "reason": result.reason})
-            bar.update(1)
-        report.rows += rows
-        report.figures.append(PlannerFigures.from_rows(name, rows))
+            for label, planner in variants:
+                bar.set_postfix_str(label)
+                result = planner.plan(problem.start_q, problem.goal)
+                rows[label].append({"planner": label, "query": query, "solved": result.solved,
+                                    "planning_time_s": result.planning_time_s,
+                                    "path_length_rad": result.path_length_rad if result.solved else None,
+                                    "waypoints": result.waypoints, "collision_checks": result.collision_checks,
+                                    "reason": result.reason})
+                bar.update(1)
+        for label, _ in variants:
+            report.rows += rows[label]
+            report.figures.append(PlannerFigures.from_rows(label, rows[label]))
     bar.close()
     return report
 
@@ -124,7 +148,10 @@ def format_summary(report: BenchmarkReport) -> str:
              f"edges certified by sampling at most {2 * report.margin_m:.3f} m of point motion apart "
              f"(no point of the arm moves more than that between samples, so no obstacle can be skipped). "
              f"Batched throughput on this scene: {report.checker_configs_per_second:,.0f} configurations/s.",
-             "", "Planning time = planning + simplification + re-verification of the returned path.", "",
+             "", "Planning time = planning + simplification + re-verification of the returned path. "
+                 "Planners plan on screened edges (sampled 3x, RRT 10x, sparser than certified; a screen "
+                 "rejects only for a real conflict) and only the returned path is certified; a path that "
+                 "fails certification is planned again, the last attempt on certified edges.", "",
              "| planner | success | mean ms | median ms | p95 ms | paper mean ms | median path rad | median checks |",
              "|---|---|---|---|---|---|---|---|"]
     for f in report.figures:
@@ -133,6 +160,16 @@ def format_summary(report: BenchmarkReport) -> str:
                      f"{_ms(f.p95_s)} | {_ms(paper)} | "
                      f"{'-' if f.median_path_length_rad is None else f'{f.median_path_length_rad:.2f}'} | "
                      f"{'-' if f.median_collision_checks is None else f'{f.median_collision_checks:.0f}'} |")
+    befores = [(f, next((o for o in report.figures if o.planner + BEFORE_SUFFIX == f.planner), None))
+               for f in report.figures if f.planner.endswith(BEFORE_SUFFIX)]
+    if befores:
+        lines += ["", "Before / after, same run (each query planned by both, one after the other; "
+                      "'before' certifies every edge the planner looks at, one edge over all cores):", ""]
+        for old, new in befores:
+            if new is not None and new.median_s and old.median_s:
+                lines.append(f"- {new.planner}: median {_ms(old.median_s)} -> {_ms(new.median_s)} ms "
+                             f"({old.median_s / new.median_s:.2f}x), p95 {_ms(old.p95_s)} -> {_ms(new.p95_s)} ms "
+                             f"({old.p95_s / new.p95_s:.2f}x)")
     if report.peer is not None:
         lines += ["", *format_peer(report)]
     return "\n".join(lines) + "\n"

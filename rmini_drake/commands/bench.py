@@ -26,6 +26,9 @@ def add_parser(subparsers):
     parser.add_argument("--peer", choices=["mplib"], default=None,
                         help="also plan the same queries with a peer library, at each of its settings "
                              "(needs `make peer-env`)")
+    parser.add_argument("--before", action="store_true",
+                        help="also plan each query with the planner as it was before lazy certification "
+                             "(every edge certified), in the same run, and report the ratios")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
@@ -44,7 +47,7 @@ def run(args) -> int:
         raise RminiUserError(f"--time-limit must be a positive number of seconds, got {time_limit}")
     seed = scenario.spec.planner.seed if args.seed is None else args.seed
     report = run_planner_benchmark(scenario, planners, args.queries, time_limit, seed,
-                                   progress=not args.no_progress)
+                                   progress=not args.no_progress, before=args.before)
     if args.peer == "mplib":
         from rmini_drake.benchmarks.mplib_peer import run_mplib_peer_settings
         report.peer = run_mplib_peer_settings(build_planning_problem(scenario), "RRTConnect", args.queries,
