@@ -92,6 +92,7 @@ class PlanningWorld:
         self.samples_checked = 0  # configurations checked by edge_free / edges_free
         # Edges (checker configurations at both ends) whose screen passed -> its intervals.
         self._screened: dict[tuple[bytes, bytes], int] = {}
+        self._free_configs: dict[bytes, bool] = {}  # config_free results per exact configuration
         self.static_obstacles = list(static_obstacles)
         self.moving_obstacles = list(moving_obstacles)
         builder = RobotDiagramBuilder(time_step=0.0)
@@ -154,8 +155,17 @@ class PlanningWorld:
         return np.asarray(q_full)[self.arm_indices]
 
     def config_free(self, q_arm, obstacle_positions=None) -> bool:
-        return bool(self.checker.CheckConfigCollisionFree(
-            self.full_configuration(q_arm, obstacle_positions)))
+        """Drake's check of one configuration; results are kept per exact configuration
+        (the scene of a world never changes), since a query asks about its start and goal
+        several times (planner, OMPL's own start/goal checks, re-verification)."""
+        q = self.full_configuration(q_arm, obstacle_positions)
+        key = q.tobytes()
+        free = self._free_configs.get(key)
+        if free is None:
+            if len(self._free_configs) > 20000:
+                self._free_configs.clear()
+            free = self._free_configs[key] = bool(self.checker.CheckConfigCollisionFree(q))
+        return free
 
     def edge_samples(self, qa, qb, obstacles_a=None, obstacles_b=None) -> int:
         """Intervals needed to certify the straight edge qa -> qb (obstacles moving along too)."""
