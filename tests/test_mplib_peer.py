@@ -28,6 +28,9 @@ def test_bench_compares_with_mplib_on_the_same_queries(tmp_path):
     assert peer["fastest"] == fastest["label"] and peer["median_s"] == fastest["median_s"]
     assert {r["rrt_range"] for r in peer["settings"]} == {0.1, 0.0}
     assert {r["simplify"] for r in peer["settings"]} == {True, False}
+    # Ours took turns with the peer, and the ratios use those turns.
+    assert len(peer["ours_interleaved"]["rows"]) == 3 and peer["ours_interleaved"]["solved"] == 3
+    assert "took turns in blocks of 10 queries" in summary
 
 
 def test_missing_peer_environment_is_a_clear_error(tmp_path):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import subprocess
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -47,21 +48,61 @@ PEER_SETTINGS = (
 )
 
 
+def _merge_blocks(blocks: list[dict]) -> dict:
+    """One result from the same setting's runs on consecutive blocks of queries."""
+    merged = {**blocks[0], "rows": []}
+    for block in blocks:
+        if block.get("error"):
+            return {**block, "rows": merged["rows"]}
+        for row in block["rows"]:
+            merged["rows"].append({**row, "query": len(merged["rows"])})
+    times = np.array([r["planning_time_s"] for r in merged["rows"]], dtype=float)
+    merged["median_s"] = float(np.median(times)) if len(times) else None
+    merged["p95_s"] = float(np.percentile(times, 95)) if len(times) else None
+    merged["queries"] = len(merged["rows"])
+    merged["paths_colliding_when_densely_checked"] = sum(
+        b.get("paths_colliding_when_densely_checked") or 0 for b in blocks)
+    merged["seeds"] = [b.get("seed") for b in blocks]
+    return merged
+
+
 def run_mplib_peer_settings(problem: PlanningProblem, planner: str, queries: int, time_limit_s: float,
                             seed: int, settings: tuple[PeerSetting, ...] = PEER_SETTINGS,
-                            python: Path = PEER_PYTHON) -> dict:
-    """Runs the peer once per setting; returns the fastest run's result (by median) with
-    every run under "settings" (each with its "label") and the fastest's label under "fastest"."""
-    runs = []
-    for setting in settings:
-        run = run_mplib_peer(problem, planner, queries, time_limit_s, seed, python=python,
-                             rrt_range=setting.rrt_range, simplify=setting.simplify)
-        runs.append({**run, "label": setting.label})
-    usable = [r for r in runs if not r.get("error") and r.get("median_s") is not None]
+                            python: Path = PEER_PYTHON, plan_ours: Callable[[], object] | None = None,
+                            block: int = 10) -> dict:
+    """Runs the peer at each setting; returns the fastest run's result (by median) with
+    every run under "settings" (each with its "label") and the fastest's label under "fastest".
+
+    The machine is shared, so its load changes within a run. With `plan_ours` (one of our
+    queries, returning its PlanResult), ours and every peer setting take turns in blocks
+    of `block` queries (the peer seeded seed + block index), and our interleaved timings
+    are returned under "ours_interleaved": the ratios then compare like with like.
+    """
+    runs: dict[str, list[dict]] = {s.label: [] for s in settings}
+    ours: list[dict] = []
+    for index, first in enumerate(range(0, queries, block)):
+        count = min(block, queries - first)
+        if plan_ours is not None:
+            for _ in range(count):
+                result = plan_ours()
+                ours.append({"query": len(ours), "solved": result.solved,
+                             "planning_time_s": result.planning_time_s})
+        for setting in settings:
+            run = run_mplib_peer(problem, planner, count, time_limit_s, seed + index, python=python,
+                                 rrt_range=setting.rrt_range, simplify=setting.simplify)
+            runs[setting.label].append(run)
+    merged = [{**_merge_blocks(runs[s.label]), "label": s.label} for s in settings]
+    usable = [r for r in merged if not r.get("error") and r.get("median_s") is not None]
+    extra = {"settings": merged, "block_queries": block}
+    if ours:
+        times = np.array([r["planning_time_s"] for r in ours])
+        extra["ours_interleaved"] = {"rows": ours, "median_s": float(np.median(times)),
+                                     "p95_s": float(np.percentile(times, 95)),
+                                     "solved": int(sum(r["solved"] for r in ours))}
     if not usable:
-        return {**runs[0], "settings": runs, "fastest": None}
+        return {**merged[0], **extra, "fastest": None}
     fastest = min(usable, key=lambda r: r["median_s"])
-    return {**fastest, "settings": runs, "fastest": fastest["label"]}
+    return {**fastest, **extra, "fastest": fastest["label"]}
 
 
 def run_mplib_peer(problem: PlanningProblem, planner: str, queries: int, time_limit_s: float,

@@ -191,6 +191,16 @@ def format_peer(report: BenchmarkReport) -> list[str]:
     if peer.get("error") and not _peer_runs(peer):
         return lines + [f"Not available: {peer['error']}"]
     ours = next((f for f in report.figures if f.planner == peer.get("planner")), None)
+    interleaved = peer.get("ours_interleaved")
+    if interleaved:
+        # Ours again, taking turns with the peer in blocks of queries: the load of a shared
+        # machine changes within a run, so the ratios use these timings.
+        ours = PlannerFigures(peer.get("planner"), len(interleaved["rows"]), interleaved["solved"], None,
+                              interleaved["median_s"], interleaved["p95_s"], None, None)
+        lines += [f"Ours ({peer.get('planner')}) and each mplib setting took turns in blocks of "
+                  f"{peer.get('block_queries')} queries; ours in these turns: {ours.solved}/{ours.queries} "
+                  f"solved, median {_ms(ours.median_s)} ms, p95 {_ms(ours.p95_s)} ms. The ratios below use "
+                  f"these.", ""]
     lines += ["mplib's time is its `OMPLPlanner.plan` call (solve + its simplification when on, no "
               "re-verification); ours includes simplification and certification of the returned path. "
               "Ratio > 1: ours faster.", "",

@@ -50,8 +50,11 @@ def run(args) -> int:
                                    progress=not args.no_progress, before=args.before)
     if args.peer == "mplib":
         from rmini_drake.benchmarks.mplib_peer import run_mplib_peer_settings
-        report.peer = run_mplib_peer_settings(build_planning_problem(scenario), "RRTConnect", args.queries,
-                                              time_limit, seed)
+        from rmini_drake.planning.motion_planner import MotionPlanner
+        problem = build_planning_problem(scenario)
+        ours = MotionPlanner(problem.world, scenario.planner_settings("RRTConnect", time_limit), problem.ik)
+        report.peer = run_mplib_peer_settings(problem, "RRTConnect", args.queries, time_limit, seed,
+                                              plan_ours=lambda: ours.plan(problem.start_q, problem.goal))
     summary = write_report(report, args.output)
     print(summary.read_text())
     print(f"wrote {args.output}/bench.csv, bench.json, bench.png and {summary}")
