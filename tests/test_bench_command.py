@@ -23,6 +23,12 @@ def test_bench_writes_csv_summary_and_plot(tmp_path):
     summary = (out / "summary.md").read_text()
     assert "| RRTConnect | 3/3 |" in summary and "| PRM | 3/3 |" in summary
     assert "configurations/s" in summary
+    # Every returned path re-checked every 0.01 rad without the margin: none collides.
+    import json
+    report = json.loads((out / "bench.json").read_text())
+    assert [r["dense_colliding_samples"] for r in report["rows"]] == [0] * 6
+    assert all(f["paths_colliding_dense"] == 0 for f in report["figures"])
+    assert "| paths colliding at 0.01 rad |" in summary
     assert (out / "bench.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "nanobind" not in result.stderr
 
@@ -52,3 +58,19 @@ def test_bench_before_plans_each_query_also_as_before_lazy_certification(tmp_pat
     assert checks["RRTConnect"] < checks["RRTConnect (before: every edge certified)"]
     summary = (out / "summary.md").read_text()
     assert "Before / after, same run" in summary and "- RRTConnect: median" in summary
+
+
+def test_dense_recheck_counts_configurations_in_collision():
+    import numpy as np
+    from pydrake.math import RigidTransform
+
+    from rmini_drake.benchmarks.planner_benchmark import dense_colliding_samples
+    from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+    from rmini_drake.shapes import ShapeSpec
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=1e-9))
+    qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -0.6
+    assert dense_colliding_samples(world, np.array([qa, qb])) > 0
+    assert dense_colliding_samples(world, np.array([qa, qa + [0.3, 0, 0, 0, 0, 0]])) == 0

@@ -42,6 +42,9 @@ class PlannerFigures:
     p95_s: float | None
     median_path_length_rad: float | None
     median_collision_checks: float | None
+    # Solved paths with a colliding configuration when re-checked every DENSE_CHECK_STEP_RAD
+    # (Euclidean joint step) without the margin, after timing: the certificate says 0.
+    paths_colliding_dense: int | None = None
 
     @classmethod
     def from_rows(cls, planner: str, rows: list[dict]) -> PlannerFigures:
@@ -52,7 +55,8 @@ class PlannerFigures:
                    float(np.median(times)) if len(times) else None,
                    float(np.percentile(times, 95)) if len(times) else None,
                    float(np.median([r["path_length_rad"] for r in solved])) if solved else None,
-                   float(np.median([r["collision_checks"] for r in rows])) if rows else None)
+                   float(np.median([r["collision_checks"] for r in rows])) if rows else None,
+                   sum(1 for r in solved if r.get("dense_colliding_samples")))
 
 
 @dataclass
@@ -86,6 +90,17 @@ def measure_checker_throughput(problem: PlanningProblem, count: int = 4000, seed
 # The planner as it was before lazy certification, run beside ours by `--before`:
 # every edge a planner looks at certified, one edge's samples spread over all cores.
 BEFORE_SUFFIX = " (before: every edge certified)"
+DENSE_CHECK_STEP_RAD = 0.01  # as the peer's re-check
+
+
+def dense_colliding_samples(world: PlanningWorld, path: np.ndarray, step: float = DENSE_CHECK_STEP_RAD) -> int:
+    """Configurations in collision (no margin) along a joint path sampled every `step` rad."""
+    count = 0
+    for a, b in zip(path[:-1], path[1:]):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+        samples = [world.full_configuration(a + (b - a) * (k / n)) for k in range(n + 1)]
+        count += sum(not free for free in world.checker.CheckConfigsCollisionFree(samples))
+    return count
 
 
 def _before_world(world: PlanningWorld) -> PlanningWorld:
@@ -110,6 +125,8 @@ def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries
                disable=not progress, leave=False)
     before_world = _before_world(problem.world) if before and any(
         n != TASK_SPACE_RRT for n in planners) else None
+    static = problem.world.static_obstacles
+    dense_world = PlanningWorld(static, settings=dataclasses.replace(problem.world.settings, margin=1e-9))
     for name in planners:
         settings = scenario.planner_settings(name, time_limit_s)
         variants = [(name, MotionPlanner(problem.world, settings, problem.ik))]
@@ -125,9 +142,12 @@ def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries
                                     "planning_time_s": result.planning_time_s,
                                     "path_length_rad": result.path_length_rad if result.solved else None,
                                     "waypoints": result.waypoints, "collision_checks": result.collision_checks,
-                                    "reason": result.reason})
+                                    "reason": result.reason, "path": result.path})
                 bar.update(1)
         for label, _ in variants:
+            for row in rows[label]:  # after timing: re-check every path densely, without the margin
+                path = row.pop("path")
+                row["dense_colliding_samples"] = dense_colliding_samples(dense_world, path) if row["solved"] else None
             report.rows += rows[label]
             report.figures.append(PlannerFigures.from_rows(label, rows[label]))
     bar.close()
@@ -152,14 +172,18 @@ def format_summary(report: BenchmarkReport) -> str:
                  "Planners plan on screened edges (sampled 3x, RRT 10x, sparser than certified; a screen "
                  "rejects only for a real conflict) and only the returned path is certified; a path that "
                  "fails certification is planned again, the last attempt on certified edges.", "",
-             "| planner | success | mean ms | median ms | p95 ms | paper mean ms | median path rad | median checks |",
-             "|---|---|---|---|---|---|---|---|"]
+             f"Paths colliding: solved paths with a configuration in collision (no margin) when "
+             f"re-checked every {DENSE_CHECK_STEP_RAD} rad after timing.", "",
+             "| planner | success | mean ms | median ms | p95 ms | paper mean ms | median path rad | median checks "
+             f"| paths colliding at {DENSE_CHECK_STEP_RAD} rad |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for f in report.figures:
         paper = FIG5_MEAN_PLANNING_TIME_S.get(f.planner)
         lines.append(f"| {f.planner} | {f.solved}/{f.queries} | {_ms(f.mean_s)} | {_ms(f.median_s)} | "
                      f"{_ms(f.p95_s)} | {_ms(paper)} | "
                      f"{'-' if f.median_path_length_rad is None else f'{f.median_path_length_rad:.2f}'} | "
-                     f"{'-' if f.median_collision_checks is None else f'{f.median_collision_checks:.0f}'} |")
+                     f"{'-' if f.median_collision_checks is None else f'{f.median_collision_checks:.0f}'} | "
+                     f"{'-' if f.paths_colliding_dense is None else f.paths_colliding_dense} |")
     befores = [(f, next((o for o in report.figures if o.planner + BEFORE_SUFFIX == f.planner), None))
                for f in report.figures if f.planner.endswith(BEFORE_SUFFIX)]
     if befores:
