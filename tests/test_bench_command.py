@@ -74,3 +74,10 @@ def test_dense_recheck_counts_configurations_in_collision():
     qb[0] = -0.6
     assert dense_colliding_samples(world, np.array([qa, qb])) > 0
     assert dense_colliding_samples(world, np.array([qa, qa + [0.3, 0, 0, 0, 0, 0]])) == 0
+
+
+def test_leg_planning_before_after_plans_every_leg_both_ways():
+    from rmini_drake.benchmarks.leg_planning_ab import run
+    result = run(str(REPO / "scenarios" / "seed_dynamic_50.yaml"), legs=2, seed=7)
+    assert result["after"]["solved"] == 2 and result["before"]["solved"] == 2
+    assert result["after"]["median_s"] > 0 and result["before"]["p95_s"] > 0
