@@ -81,3 +81,11 @@ def test_leg_planning_before_after_plans_every_leg_both_ways():
     result = run(str(REPO / "scenarios" / "seed_dynamic_50.yaml"), legs=2, seed=7)
     assert result["after"]["solved"] == 2 and result["before"]["solved"] == 2
     assert result["after"]["median_s"] > 0 and result["before"]["p95_s"] > 0
+
+
+def test_certification_ab_runs_the_three_variants_on_the_same_query():
+    from rmini_drake.benchmarks.certification_ab import run
+    out = run(str(SCENARIO), "RRTConnect", queries=2, seed=7)
+    assert len(out) == 3 and all(f["solved"] == 2 for f in out.values())
+    lazy, *certified = out.values()
+    assert all(lazy["median_checks"] < f["median_checks"] for f in certified)
