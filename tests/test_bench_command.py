@@ -23,6 +23,12 @@ def test_bench_writes_csv_summary_and_plot(tmp_path):
     summary = (out / "summary.md").read_text()
     assert "| RRTConnect | 3/3 |" in summary and "| PRM | 3/3 |" in summary
     assert "configurations/s" in summary
+    # Every returned path re-checked every 0.01 rad without the margin: none collides.
+    import json
+    report = json.loads((out / "bench.json").read_text())
+    assert [r["dense_colliding_samples"] for r in report["rows"]] == [0] * 6
+    assert all(f["paths_colliding_dense"] == 0 for f in report["figures"])
+    assert "| paths colliding at 0.01 rad |" in summary
     assert (out / "bench.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "nanobind" not in result.stderr
 
@@ -37,3 +43,49 @@ def test_same_seed_gives_the_same_paths(tmp_path):
     other, _ = _run(tmp_path, "other", seed=4, planners="RRTConnect,RRT,KPIECE1")
     assert paths(first) == paths(second)
     assert paths(first) != paths(other)
+
+
+def test_bench_before_plans_each_query_also_as_before_lazy_certification(tmp_path):
+    out = tmp_path / "before"
+    result = run_rmini("bench", SCENARIO, "--planners", "RRTConnect", "--queries", "2", "--before",
+                       "--no-progress", "--output", out)
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader((out / "bench.csv").open()))
+    assert [r["planner"] for r in rows] == ["RRTConnect"] * 2 + ["RRTConnect (before: every edge certified)"] * 2
+    assert all(r["solved"] == "True" for r in rows)
+    # Certifying every edge checks more configurations than screening them.
+    checks = {r["planner"]: int(r["collision_checks"]) for r in rows}
+    assert checks["RRTConnect"] < checks["RRTConnect (before: every edge certified)"]
+    summary = (out / "summary.md").read_text()
+    assert "Before / after, same run" in summary and "- RRTConnect: median" in summary
+
+
+def test_dense_recheck_counts_configurations_in_collision():
+    import numpy as np
+    from pydrake.math import RigidTransform
+
+    from rmini_drake.benchmarks.planner_benchmark import dense_colliding_samples
+    from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+    from rmini_drake.shapes import ShapeSpec
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=1e-9))
+    qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -0.6
+    assert dense_colliding_samples(world, np.array([qa, qb])) > 0
+    assert dense_colliding_samples(world, np.array([qa, qa + [0.3, 0, 0, 0, 0, 0]])) == 0
+
+
+def test_leg_planning_before_after_plans_every_leg_both_ways():
+    from rmini_drake.benchmarks.leg_planning_ab import run
+    result = run(str(REPO / "scenarios" / "seed_dynamic_50.yaml"), legs=2, seed=7)
+    assert result["after"]["solved"] == 2 and result["before"]["solved"] == 2
+    assert result["after"]["median_s"] > 0 and result["before"]["p95_s"] > 0
+
+
+def test_certification_ab_runs_the_three_variants_on_the_same_query():
+    from rmini_drake.benchmarks.certification_ab import run
+    out = run(str(SCENARIO), "RRTConnect", queries=2, seed=7)
+    assert len(out) == 3 and all(f["solved"] == 2 for f in out.values())
+    lazy, *certified = out.values()
+    assert all(lazy["median_checks"] < f["median_checks"] for f in certified)

@@ -24,7 +24,11 @@ def add_parser(subparsers):
     parser.add_argument("--output", type=Path, default=Path("results/bench"),
                         help="output folder (default results/bench)")
     parser.add_argument("--peer", choices=["mplib"], default=None,
-                        help="also plan the same queries with a peer library (needs `make peer-env`)")
+                        help="also plan the same queries with a peer library, at each of its settings "
+                             "(needs `make peer-env`)")
+    parser.add_argument("--before", action="store_true",
+                        help="also plan each query with the planner as it was before lazy certification "
+                             "(every edge certified), in the same run, and report the ratios")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
@@ -43,11 +47,14 @@ def run(args) -> int:
         raise RminiUserError(f"--time-limit must be a positive number of seconds, got {time_limit}")
     seed = scenario.spec.planner.seed if args.seed is None else args.seed
     report = run_planner_benchmark(scenario, planners, args.queries, time_limit, seed,
-                                   progress=not args.no_progress)
+                                   progress=not args.no_progress, before=args.before)
     if args.peer == "mplib":
-        from rmini_drake.benchmarks.mplib_peer import run_mplib_peer
-        report.peer = run_mplib_peer(build_planning_problem(scenario), "RRTConnect", args.queries,
-                                     time_limit, seed)
+        from rmini_drake.benchmarks.mplib_peer import run_mplib_peer_settings
+        from rmini_drake.planning.motion_planner import MotionPlanner
+        problem = build_planning_problem(scenario)
+        ours = MotionPlanner(problem.world, scenario.planner_settings("RRTConnect", time_limit), problem.ik)
+        report.peer = run_mplib_peer_settings(problem, "RRTConnect", args.queries, time_limit, seed,
+                                              plan_ours=lambda: ours.plan(problem.start_q, problem.goal))
     summary = write_report(report, args.output)
     print(summary.read_text())
     print(f"wrote {args.output}/bench.csv, bench.json, bench.png and {summary}")

@@ -46,6 +46,12 @@ class CollisionSettings:
     # point motion apart, which certifies them collision-free.
     margin: float = DEFAULT_MARGIN_M
     parallelism: bool = True  # batched checks use all cores
+    # One edge's samples on all cores too. Off by default: a planning query checks many
+    # short edges, where the threads' start-up eats most of the gain (1.4x on 10-sample
+    # edges, quiet 2-core machine), and when another process holds a core each parallel
+    # edge waits for a descheduled thread: RRTConnect's median went from 26 ms (serial)
+    # to 270 ms (parallel) in the same run on this shared machine.
+    parallel_edges: bool = False
 
     def validate(self, where: str = "collision") -> CollisionSettings:
         if not (math.isfinite(self.margin) and self.margin > 0):
@@ -64,6 +70,9 @@ class PlanningWorld:
         self.settings = settings.validate()
         self.displacement_bounds = joint_displacement_bounds(description or load_robot_description())
         self.samples_checked = 0  # configurations checked by edge_free / edges_free
+        # Edges (checker configurations at both ends) whose screen passed -> its intervals.
+        self._screened: dict[tuple[bytes, bytes], int] = {}
+        self._free_configs: dict[bytes, bool] = {}  # config_free results per exact configuration
         self.static_obstacles = list(static_obstacles)
         self.moving_obstacles = list(moving_obstacles)
         builder = RobotDiagramBuilder(time_step=0.0)
@@ -109,8 +118,17 @@ class PlanningWorld:
         return q
 
     def config_free(self, q_arm, obstacle_positions=None) -> bool:
-        return bool(self.checker.CheckConfigCollisionFree(
-            self.full_configuration(q_arm, obstacle_positions)))
+        """Drake's check of one configuration; results are kept per exact configuration
+        (the scene of a world never changes), since a query asks about its start and goal
+        several times (planner, OMPL's own start/goal checks, re-verification)."""
+        q = self.full_configuration(q_arm, obstacle_positions)
+        key = q.tobytes()
+        free = self._free_configs.get(key)
+        if free is None:
+            if len(self._free_configs) > 20000:
+                self._free_configs.clear()
+            free = self._free_configs[key] = bool(self.checker.CheckConfigCollisionFree(q))
+        return free
 
     def edge_samples(self, qa, qb, obstacles_a=None, obstacles_b=None) -> int:
         """Intervals needed to certify the straight edge qa -> qb (obstacles moving along too)."""
@@ -127,19 +145,97 @@ class PlanningWorld:
         obstacles_a/_b: moving-obstacle positions at the two ends (None: absent); the
         obstacles are interpolated along with the arm, giving a space-time check.
         """
+        return self._sampled_edge_free(qa, qb, obstacles_a, obstacles_b, 1.0)
+
+    def edge_screen(self, qa, qb, obstacles_a=None, obstacles_b=None, coarseness: float = 3.0) -> bool:
+        """A cheaper, NOT certified check of qa -> qb: samples `coarseness` times sparser.
+
+        Every sample still keeps the clearance margin, so a False is a real conflict (the
+        edge holds a configuration closer than the margin) while a True is only likely:
+        a thin obstacle may pass between samples. qa is taken as already checked (a
+        planner's edges start at states it has validated) and is not checked again.
+        Planners use screens to prune; a path built from screened edges must pass
+        `edge_free` on every segment before it is returned.
+        """
+        if not (math.isfinite(coarseness) and coarseness >= 1.0):
+            raise ValueError(f"coarseness must be >= 1, got {coarseness!r}")
+        return self._sampled_edge_free(qa, qb, obstacles_a, obstacles_b, coarseness)
+
+    def _probes_free(self, full_a, full_b, intervals: int) -> bool:
+        """Checks a screened edge's midpoint, then its quarter points, before sweeping it.
+
+        Drake's edge check walks from qa and stops at the first conflict; an edge the
+        planner proposes usually reaches an obstacle far from its start, so probing in
+        bisection order rejects most colliding edges after a sample or two.
+        """
+        fractions = (0.5, 0.25, 0.75) if intervals >= 8 else (0.5,) if intervals >= 4 else ()
+        for s in fractions:
+            self.samples_checked += 1
+            if not self.checker.CheckConfigCollisionFree(full_a + (full_b - full_a) * s):
+                return False
+        return True
+
+    def _sampled_edge_free(self, qa, qb, obstacles_a, obstacles_b, coarseness: float) -> bool:
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         intervals = self.edge_samples(qa, qb, obstacles_a, obstacles_b)
-        self.samples_checked += intervals + 1
+        screening = coarseness > 1.0
+        if screening:
+            intervals = max(1, math.ceil(intervals / coarseness))
         full_a = self.full_configuration(qa, obstacles_a)
         full_b = self.full_configuration(qb, obstacles_b if obstacles_b is not None else obstacles_a)
         arm_distance = float(np.linalg.norm(qb - qa))
         if arm_distance < 1e-9:
             # Only the obstacles move: Drake's arm-weighted metric sees a zero-length edge.
+            self.samples_checked += intervals + 1
             samples = [full_a + (full_b - full_a) * s for s in np.linspace(0.0, 1.0, intervals + 1)]
-            return bool(all(self.checker.CheckConfigsCollisionFree(samples)))
-        # Drake samples ceil(distance / step) intervals; make that exactly `intervals`.
-        self.checker.set_edge_step_size(arm_distance / intervals * (1.0 - 1e-9))
-        return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+            return bool(all(self.checker.CheckConfigsCollisionFree(
+                samples, parallelize=Parallelism.Max() if self.settings.parallel_edges else Parallelism(1))))
+        if screening:
+            if not self._probes_free(full_a, full_b, intervals):
+                return False
+            self.samples_checked += intervals
+            if intervals == 1:
+                return bool(self.checker.CheckConfigCollisionFree(full_b))
+            # Sweep from the first sample after qa: intervals - 1 equal intervals to qb.
+            sweep_a = full_a + (full_b - full_a) / intervals
+            self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
+            free = bool(self._edge_check(sweep_a, full_b))
+            if free:
+                if len(self._screened) > 20000:
+                    self._screened.clear()
+                self._screened[(full_a.tobytes(), full_b.tobytes())] = intervals
+            return free
+        self.samples_checked += intervals + 1
+        key_a, key_b = full_a.tobytes(), full_b.tobytes()
+        for start, end, key in ((full_a, full_b, (key_a, key_b)), (full_b, full_a, (key_b, key_a))):
+            screened = self._screened.get(key)
+            if screened is not None and intervals > screened:
+                return self._complete_screened_edge(start, end, intervals, screened)
+        # Drake samples ceil(distance / step) equal intervals; make that exactly `intervals`
+        # (a step a hair longer than distance / intervals: shorter would add one more).
+        self.checker.set_edge_step_size(arm_distance / intervals * (1.0 + 1e-9))
+        return self._edge_check(full_a, full_b)
+
+    def _edge_check(self, full_a, full_b) -> bool:
+        if self.settings.parallel_edges:
+            return bool(self.checker.CheckEdgeCollisionFreeParallel(full_a, full_b))
+        return bool(self.checker.CheckEdgeCollisionFree(full_a, full_b))
+
+    def _complete_screened_edge(self, full_a, full_b, intervals: int, screened: int) -> bool:
+        """Certifies an edge a -> b whose `screened` equal intervals already passed a screen.
+
+        The certified sampling is refined to screened * ceil(intervals / screened) equal
+        intervals (at least `intervals`, so no coarser than the certificate needs), whose
+        every ceil(intervals / screened)-th sample after a is one the screen checked in
+        this world with the same margin; only the others, and a, are checked now.
+        """
+        step = math.ceil(intervals / screened)
+        total = screened * step
+        fractions = [j / total for j in range(total) if j % step or j == 0]
+        self.samples_checked += len(fractions) - (intervals + 1)  # the caller counted intervals + 1
+        samples = [full_a + (full_b - full_a) * s for s in fractions]
+        return bool(all(self.checker.CheckConfigsCollisionFree(
+            samples, parallelize=Parallelism.Max() if self.settings.parallel_edges else Parallelism(1))))
 
     def colliding_pairs(self, q_arm, obstacle_positions=None) -> list[tuple[str, str]]:
         """Names of the geometry pairs in contact at q (for error messages and tests)."""

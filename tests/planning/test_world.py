@@ -85,3 +85,53 @@ def test_moving_obstacle_is_part_of_the_configuration(kinematics):
 def test_non_positive_margin_is_rejected():
     with pytest.raises(RminiUserError, match="margin"):
         PlanningWorld(settings=CollisionSettings(margin=0.0))
+
+
+def test_screened_edge_is_sparser_and_can_miss_what_certification_catches(kinematics):
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -0.6
+    before = world.samples_checked
+    assert world.edge_screen(qa, qb, coarseness=1e6)  # endpoints only: the plate slips through
+    assert world.samples_checked - before == 1  # qb only: a screen takes qa as checked
+    assert not world.edge_free(qa, qb)
+    # A screen rejects only for a real conflict: a sample closer than the margin.
+    assert not world.edge_screen(qa, qb, coarseness=1.0)
+    with pytest.raises(ValueError, match="coarseness"):
+        world.edge_screen(qa, qb, coarseness=0.5)
+
+
+def test_screen_probes_the_middle_of_an_edge_first(kinematics):
+    # The plate sits halfway along the edge: the midpoint probe rejects it at once.
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -0.6
+    assert world.edge_samples(qa, qb) > 8
+    before = world.samples_checked
+    assert not world.edge_screen(qa, qb, coarseness=1.5)
+    assert world.samples_checked - before == 1
+
+
+def test_certifying_a_screened_edge_checks_only_the_samples_the_screen_skipped(kinematics):
+    plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
+    world = PlanningWorld([plate], settings=CollisionSettings(margin=0.01))
+    qa = np.array([1.8, np.pi / 2, np.pi, 0, np.pi, 0])
+    qb = qa.copy()
+    qb[0] = -1.8
+    dense = world.edge_samples(qa, qb)
+    coarseness = dense / 3.0 * (1 + 1e-9)  # three intervals: too few to probe, and the plate slips between them
+    assert world.edge_screen(qa, qb, coarseness=coarseness)
+    before = world.samples_checked
+    assert not world.edge_free(qa, qb)  # the refinement still catches the plate
+    total = 3 * int(np.ceil(dense / 3))
+    # qa is checked now (a screen takes its start as checked), qb and the thirds were screened.
+    assert total >= dense and world.samples_checked - before == total - 2
+    # The reverse edge reuses the same screen; a free screened edge is certified free.
+    assert not world.edge_free(qb, qa)
+    qc = qa.copy()
+    qc[0] = 2.6
+    assert world.edge_screen(qa, qc, coarseness=2.0) and world.edge_free(qa, qc)
