@@ -20,10 +20,10 @@ def add_parser(subparsers):
 
 def run(args) -> int:
     from rmini_drake.benchmarks.sim_benchmark import format_report, run_sim_benchmark
-    from rmini_drake.commands.run import apply_overrides
+    from rmini_drake.commands.run import shortcut_overrides
     from rmini_drake.scenario.loader import load_scenario
 
-    scenario = apply_overrides(load_scenario(args.scenario), args.duration, args.seed)
+    scenario = load_scenario(args.scenario, overrides=shortcut_overrides(duration=args.duration, seed=args.seed))
     if not scenario.spec.moving_obstacles and not scenario.spec.static_obstacles:
         raise RminiUserError(f"{args.scenario}: nothing to benchmark (no obstacles)")
     seed = scenario.spec.planner.seed

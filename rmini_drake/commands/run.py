@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -27,47 +26,53 @@ def add_parser(subparsers):
     parser.add_argument("--lcm-url", default=None, help="with --hardware: override hardware.lcm_url")
     parser.add_argument("--obstacle-phase", type=float, default=None,
                         help="phase (rad) of every harmonic moving obstacle (overrides harmonic.phase_rad)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a scenario value (dotted key, list indices, YAML value), e.g. "
+                             "--set moving_obstacles[0].harmonic.frequency_hz=0.06; repeatable")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
 
-def apply_overrides(scenario, duration=None, seed=None, speed=None, replay=None, obstacle_phase=None):
-    spec = scenario.spec
-    if obstacle_phase is not None:
-        if not math.isfinite(obstacle_phase):
-            raise RminiUserError(f"--obstacle-phase must be finite, got {obstacle_phase}")
-        scenario = with_obstacle_phase(scenario, obstacle_phase)
-        spec = scenario.spec
+def shortcut_overrides(*, duration=None, seed=None, speed=None, replay=None) -> dict:
+    """The shortcut flags as overlay entries ({dotted key: value}), each checked with its flag's name."""
+    overrides: dict = {}
     if duration is not None:
         if not (math.isfinite(duration) and duration > 0):
             raise RminiUserError(f"--duration must be a positive number of seconds, got {duration}")
-        spec = dataclasses.replace(spec, duration_s=duration)
+        overrides["duration_s"] = float(duration)
     if seed is not None:
-        spec = dataclasses.replace(spec, planner=dataclasses.replace(spec.planner, seed=seed))
+        overrides["planner.seed"] = int(seed)
     if speed is not None:
         if not 0 < speed <= 1:
             raise RminiUserError(f"--speed must be in (0, 1], got {speed}")
-        spec = dataclasses.replace(spec, speed_scaling=speed)
+        overrides["speed_scaling"] = float(speed)
     if replay is not None:
-        spec = dataclasses.replace(spec, output=dataclasses.replace(spec.output, replay=replay))
-    return dataclasses.replace(scenario, spec=spec)
+        overrides["output.replay"] = bool(replay)
+    return overrides
 
 
-def with_obstacle_phase(scenario, phase: float):
-    """The scenario with every harmonic moving obstacle at the given phase."""
-    from rmini_drake.simulation.obstacle_motion import HarmonicMotion
+def run_overrides(args) -> dict:
+    """Every override of an `rmini run` command line: the shortcut flags, then `--set` (which wins)."""
+    from rmini_drake.scenario.overlay import load_with_overrides, obstacle_phase_overrides, parse_assignments
+    from rmini_drake.scenario.schema import Scenario
 
-    moving = []
-    for obstacle in scenario.moving_obstacles:
-        motion = obstacle.motion
-        if isinstance(motion, HarmonicMotion):
-            motion = HarmonicMotion(motion.center, motion.axis, motion.amplitude, motion.omega / (2 * math.pi), phase,
-                                    motion.appear_time)
-        moving.append(dataclasses.replace(obstacle, motion=motion))
-    specs = [dataclasses.replace(o, harmonic=dataclasses.replace(o.harmonic, phase_rad=phase)) if o.harmonic else o
-             for o in scenario.spec.moving_obstacles]
-    return dataclasses.replace(scenario, moving_obstacles=tuple(moving),
-                               spec=dataclasses.replace(scenario.spec, moving_obstacles=specs))
+    sets = parse_assignments(args.set or [])
+    overrides = shortcut_overrides(duration=args.duration, seed=args.seed, speed=args.speed,
+                                   replay=False if args.no_replay else None)
+    if args.obstacle_phase is not None or args.lcm_url is not None:
+        spec = load_with_overrides(args.scenario, Scenario, sets)
+        if args.obstacle_phase is not None:
+            if not math.isfinite(args.obstacle_phase):
+                raise RminiUserError(f"--obstacle-phase must be finite, got {args.obstacle_phase}")
+            overrides.update(obstacle_phase_overrides(spec, args.obstacle_phase))
+        if args.lcm_url is not None:
+            if spec.hardware is None:
+                raise RminiUserError(f"{args.scenario}: --lcm-url needs a 'hardware:' block in the scenario")
+            from rmini_drake.hardware.lcm_bridge import validate_lcm_url
+            validate_lcm_url(args.lcm_url)
+            overrides["hardware.lcm_url"] = args.lcm_url
+    overrides.update(sets)
+    return overrides
 
 
 def output_folder(scenario, override: Path | None) -> Path:
@@ -81,15 +86,7 @@ def output_folder(scenario, override: Path | None) -> Path:
 def run(args) -> int:
     from rmini_drake.simulation.runner import simulate
 
-    scenario = apply_overrides(load_scenario(args.scenario), args.duration, args.seed, args.speed,
-                               False if args.no_replay else None, args.obstacle_phase)
-    if args.lcm_url is not None:
-        if scenario.spec.hardware is None:
-            raise RminiUserError(f"{args.scenario}: --lcm-url needs a 'hardware:' block in the scenario")
-        from rmini_drake.hardware.lcm_bridge import validate_lcm_url
-        validate_lcm_url(args.lcm_url)
-        hardware = dataclasses.replace(scenario.spec.hardware, lcm_url=args.lcm_url)
-        scenario = dataclasses.replace(scenario, spec=dataclasses.replace(scenario.spec, hardware=hardware))
+    scenario = load_scenario(args.scenario, overrides=run_overrides(args))
     meshcat = None
     if args.meshcat:
         from pydrake.geometry import Meshcat

@@ -9,6 +9,7 @@ unreachable or in collision.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,8 +25,8 @@ from rmini_drake.planning.motion_planner import check_planner_name
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
 from rmini_drake.robot_description import load_robot_description
+from rmini_drake.scenario.overlay import load_with_overrides
 from rmini_drake.scenario.schema import Scenario, TargetSpec
-from rmini_drake.scenario.typed_yaml import load_typed_yaml
 from rmini_drake.shapes import ShapeSpec
 from rmini_drake.simulation.obstacle_motion import HarmonicMotion, WaypointMotion
 
@@ -95,10 +96,11 @@ def _resolve_model_path(source: str, text: str) -> Path:
     return path
 
 
-def load_scenario(path: Path | str) -> LoadedScenario:
-    """Reads and validates a scenario file."""
+def load_scenario(path: Path | str, *, overrides: Mapping[str, object] | None = None) -> LoadedScenario:
+    """Reads and validates a scenario file, with `overrides` ({dotted key: value}, as `rmini run
+    --set` takes them) laid over it first (rmini_drake/scenario/overlay.py)."""
     path = Path(path)
-    spec = load_typed_yaml(path, Scenario)
+    spec = load_with_overrides(path, Scenario, overrides)
     source = str(path)
     if not spec.name:
         spec = dataclasses.replace(spec, name=path.stem)

@@ -90,3 +90,11 @@ def load_typed_yaml(path: Path | str, schema):
         return yaml_load_typed(schema=schema, data=text if raw else "{}", defaults=schema())
     except (RuntimeError, ValueError, TypeError, AssertionError) as exc:  # anything the walk missed
         raise RminiUserError(f"{source}: {str(exc).splitlines()[0]}") from None
+
+
+unwrap_optional = _unwrap_optional
+
+
+def check_against_schema(source: str, raw, schema) -> None:
+    """Walks raw YAML data against the dataclass `schema`; the first problem is a located error."""
+    _check(source, "", raw, schema)

@@ -28,7 +28,9 @@ DYNAMIC = (REPO / "scenarios" / "seed_dynamic_50.yaml").read_text()
 def test_bad_dynamic_scenario_is_a_one_line_error(tmp_path, edit, fragments):
     path = tmp_path / "bad.yaml"
     path.write_text(edit(DYNAMIC))
-    result = run_rmini("run", path, "--duration", "1", "--output", tmp_path / "out", "--no-progress")
+    # --duration is an overlay: it would replace the file's own bad duration_s before validation.
+    duration = [] if fragments[0] == "duration_s" else ["--duration", "1"]
+    result = run_rmini("run", path, *duration, "--output", tmp_path / "out", "--no-progress")
     assert_one_line_error(result, "bad.yaml", *fragments)
     assert not (tmp_path / "out").exists()
 
