@@ -75,6 +75,10 @@ def run_overrides(args) -> dict:
     return overrides
 
 
+def output_folder_for(name: str) -> Path:
+    return REPO_ROOT / "results" / name
+
+
 def output_folder(scenario, override: Path | None) -> Path:
     if override is not None:
         return override
