@@ -1,4 +1,4 @@
-"""`rmini experiment FILE`: the Table 5 experiment (scenarios x iterations, parallel processes)."""
+"""`rmini experiment FILE`: the Table 5 experiment (scenarios x iterations) on the sweep engine."""
 
 from __future__ import annotations
 
@@ -15,7 +15,10 @@ def add_parser(subparsers):
     parser.add_argument("--output", type=Path, default=None, help="output folder (default results/<name>)")
     parser.add_argument("--iterations", type=int, default=None, help="override the file's iterations")
     parser.add_argument("--duration", type=float, default=None, help="override every run's duration (s)")
-    parser.add_argument("--workers", type=int, default=None, help="parallel runs (default: the file's)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local worker processes (default: the file's workers)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="run on a running Dask cluster instead, e.g. tcp://127.0.0.1:8786")
     parser.set_defaults(func=run)
 
 
@@ -35,7 +38,7 @@ def run(args) -> int:
         spec = dataclasses.replace(spec, duration_s=args.duration)
     output = args.output or REPO_ROOT / "results" / (spec.name or args.experiment.stem)
     check_output_is_free(output)
-    run_experiment(spec, scenarios, output)
+    run_experiment(spec, scenarios, output, scheduler=args.scheduler)
     print((output / "table5.md").read_text())
-    print(f"wrote {output}/table5.md, table5.csv, experiment.json and runs/")
+    print(f"wrote {output}/table5.md, table5.csv, experiment.json, report.md, results.csv and trials/")
     return 0

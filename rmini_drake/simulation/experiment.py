@@ -1,7 +1,8 @@
 """The moving-obstacle experiment (the paper's §4.2, Table 5): scenarios x iterations.
 
-Each run is a separate `rmini run` process (OMPL takes one seed per process), at most
-`workers` at a time; iteration k of every row uses seed first_seed + k. The table gives
+Runs on the sweep engine (rmini_drake/sweep/): each run is a Dask task running `rmini
+run` in its own process (OMPL takes one seed per process), on `workers` local worker
+processes or a running cluster; iteration k of every row uses seed first_seed + k. The table gives
 the time to first collision per iteration (NC when none), the mean time to first
 collision over the runs that collided and the collision count, beside the paper's.
 
@@ -17,10 +18,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import subprocess
-import sys
-import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +28,7 @@ from rmini_drake.paper import TABLE5_COLLIDED, TABLE5_MEAN_TIME_TO_COLLISION_S, 
 from rmini_drake.scenario.loader import load_scenario
 from rmini_drake.scenario.schema import ExperimentSpec
 from rmini_drake.scenario.typed_yaml import load_typed_yaml
+from rmini_drake.sweep.trials import Trial, iteration_phase, make_trial
 
 
 def load_experiment(path: Path) -> tuple[ExperimentSpec, list[Path]]:
@@ -54,61 +52,66 @@ def load_experiment(path: Path) -> tuple[ExperimentSpec, list[Path]]:
     return spec, scenarios
 
 
-def iteration_phase(seed: int) -> float:
-    """The obstacle phase of an iteration, drawn from its seed: uniform in [0, pi), so the
-    oscillating obstacle enters the scene in the far half of its stroke (sin >= 0), as a
-    person placing it would, never on top of the arm."""
-    return float(np.random.default_rng(seed).uniform(0.0, np.pi))
+def experiment_trials(spec: ExperimentSpec, scenarios: list[Path]) -> list[list[Trial]]:
+    """The experiment as sweep trials: per row, one trial per iteration (seed first_seed + k)."""
+    from rmini_drake.scenario.overlay import load_with_overrides, obstacle_phase_overrides
+    from rmini_drake.scenario.schema import Scenario
 
-
-def _run_one(scenario: Path, seed: int, output: Path, duration: float, replay: bool, random_phase: bool) -> dict:
-    command = [sys.executable, "-m", "rmini_drake.cli", "run", str(scenario), "--seed", str(seed),
-               "--output", str(output), "--no-progress"]
-    if random_phase:
-        command += ["--obstacle-phase", repr(iteration_phase(seed))]
-    if duration > 0:
-        command += ["--duration", str(duration)]
-    if not replay:
-        command.append("--no-replay")
-    completed = subprocess.run(command, capture_output=True, text=True)
-    if completed.returncode != 0:
-        raise RuntimeError(f"run {output.name} failed (exit {completed.returncode}): "
-                           f"{completed.stderr.strip()[-1500:]}")
-    return json.loads((output / "summary.json").read_text())
-
-
-def run_experiment(spec: ExperimentSpec, scenarios: list[Path], output: Path, progress=print) -> dict:
-    output.mkdir(parents=True, exist_ok=True)
-    jobs = []
+    rows = []
     for row, scenario in zip(spec.rows, scenarios):
+        base = {"output.replay": spec.replay}
+        if spec.duration_s > 0:
+            base["duration_s"] = spec.duration_s
+        loaded = load_with_overrides(scenario, Scenario, base)
+        entry = min((o.appear_time_s for o in loaded.moving_obstacles), default=None)
+        text = scenario.read_text()
+        trials = []
         for k in range(spec.iterations):
-            run_dir = output / "runs" / f"{_slug(row.label)}_{k + 1}"
-            jobs.append((row.label, k, scenario, spec.first_seed + k, run_dir))
-    began = time.perf_counter()
-    results = {}
-    with ThreadPoolExecutor(max_workers=spec.workers) as pool:  # threads wait on processes
-        futures = {pool.submit(_run_one, scenario, seed, run_dir, spec.duration_s, spec.replay,
-                               spec.random_obstacle_phase): (label, k)
-                   for label, k, scenario, seed, run_dir in jobs}
-        for done, future in enumerate(futures, start=1):
-            label, k = futures[future]
-            results[(label, k)] = future.result()
-            summary = results[(label, k)]
-            progress(f"[{done}/{len(jobs)}] {label} #{k + 1}: "
-                     f"{_cell(summary)} (wall {summary['wall_time_s']:.1f} s)")
+            seed = spec.first_seed + k
+            overrides = dict(base)
+            if spec.random_obstacle_phase:
+                overrides.update(obstacle_phase_overrides(loaded, iteration_phase(seed)))
+            trials.append(make_trial(scenario_name=scenario.name, scenario_text=text, overrides=overrides, seed=seed,
+                                     group={"row": row.label}, entry_s=entry, label=row.label))
+        rows.append(trials)
+    return rows
+
+
+def run_experiment(spec: ExperimentSpec, scenarios: list[Path], output: Path, progress=print, *,
+                   scheduler: str | None = None, show_progress: bool = False) -> dict:
+    """Runs the experiment on the sweep engine (rmini_drake/sweep/engine.py) into `output`.
+
+    A rerun resumes: finished runs (output/trials/<id>/summary.json) are not run again."""
+    from rmini_drake.sweep.engine import run_trials
+    from rmini_drake.sweep.report import write_report
+    from rmini_drake.sweep.store import SweepStore
+
+    rows = experiment_trials(spec, scenarios)
+    trials = [t for row in rows for t in row]
+    result = run_trials(trials, output, workers=None if scheduler else spec.workers, scheduler=scheduler,
+                        progress=show_progress, say=progress)
+    store = SweepStore(output)
+    failures = []
+    report_rows = []
+    for row, sc, row_trials in zip(spec.rows, scenarios, rows):
+        runs = []
+        for k, trial in enumerate(row_trials):
+            _, summary, error = store.load(trial.id)
+            if summary is None:
+                failures.append(f"{row.label} #{k + 1} ({trial.id}): {error or 'not run'}")
+            runs.append(summary)
+        report_rows.append({"label": row.label, "scenario": str(sc), "trials": [t.id for t in row_trials],
+                            "runs": runs})
+    write_report(spec.name or "experiment", trials, output)
+    if failures:
+        raise RminiUserError(f"{len(failures)} of {len(trials)} runs failed (rerun to retry them; see "
+                             f"{output}/report.md): {failures[0]}")
     report = {"name": spec.name, "iterations": spec.iterations, "first_seed": spec.first_seed,
-              "wall_time_s": time.perf_counter() - began,
-              "rows": [{"label": row.label, "scenario": str(sc),
-                        "runs": [results[(row.label, k)] for k in range(spec.iterations)]}
-                       for row, sc in zip(spec.rows, scenarios)]}
+              "wall_time_s": result.wall_s, "rows": report_rows}
     atomic_write_text(output / "experiment.json", json.dumps(report, indent=1) + "\n")
     atomic_write_text(output / "table5.csv", format_csv(report))
     atomic_write_text(output / "table5.md", format_markdown(report))
     return report
-
-
-def _slug(label: str) -> str:
-    return "".join(c if c.isalnum() else "_" for c in label).strip("_").lower()
 
 
 def _cell(summary: dict) -> str:

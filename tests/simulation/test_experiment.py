@@ -27,7 +27,27 @@ workers: 2
     table = (out / "table5.md").read_text()
     assert "The paper's Table 5" in table and "18 of 20" in table and "runs that collided" in table
     assert "Why each collision happened" in table
-    assert len(list((out / "runs").iterdir())) == 4
+    assert len(list((out / "trials").iterdir())) == 4  # one folder per run, on the sweep engine
+    assert all((trial / "summary.json").is_file() for trial in (out / "trials").iterdir())
+
+
+def test_experiment_rerun_resumes_without_running_anything(tmp_path):
+    experiment = tmp_path / "tiny.yaml"
+    experiment.write_text(f"""name: tiny
+rows:
+  - label: simulation 0.5v
+    scenario: {REPO / 'scenarios' / 'seed_dynamic_50.yaml'}
+iterations: 2
+duration_s: 2.0
+workers: 2
+""")
+    out = tmp_path / "out"
+    assert run_rmini("experiment", experiment, "--output", out).returncode == 0
+    before = {str(p): p.stat().st_mtime_ns for p in out.glob("trials/*/summary.json")}
+    again = run_rmini("experiment", experiment, "--output", out)
+    assert again.returncode == 0, again.stderr
+    assert "2 of 2 trials already finished" in again.stdout
+    assert {str(p): p.stat().st_mtime_ns for p in out.glob("trials/*/summary.json")} == before
 
 
 def test_experiment_with_a_bad_scenario_fails_before_running(tmp_path):
