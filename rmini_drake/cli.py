@@ -7,11 +7,11 @@ import logging
 import os
 import sys
 
-from rmini_drake.commands import (bench, bench_ik, bench_sim, diagram, driver, emulate_arm, experiment, model, run,
-                                  sweep)
+from rmini_drake.commands import (bench, bench_ik, bench_sim, bench_sweep, diagram, driver, emulate_arm, experiment,
+                                  model, run, sweep)
 from rmini_drake.errors import RminiUserError
 
-COMMANDS = [model, run, experiment, sweep, bench, bench_ik, bench_sim, diagram, driver, emulate_arm]
+COMMANDS = [model, run, experiment, sweep, bench, bench_ik, bench_sim, bench_sweep, diagram, driver, emulate_arm]
 
 
 def build_parser() -> argparse.ArgumentParser:

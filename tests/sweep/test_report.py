@@ -46,3 +46,15 @@ def test_every_summary_field_becomes_a_column_and_times_count_from_entry(tmp_pat
     assert "| speed_scaling=0.5 | 2 | 1 | 1/2" in report
     for name in ("cdf_time_to_first_collision.png", "legs_per_minute.png", "min_clearance.png"):
         assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_bench_sweep_reports_both_worker_counts(tmp_path):
+    from helpers import run_rmini
+
+    out = tmp_path / "bench"
+    result = run_rmini("bench-sweep", "--trials", "2", "--duration", "1", "--output", out, timeout=300)
+    assert result.returncode == 0, result.stderr
+    report = json.loads((out / "bench_sweep.json").read_text())
+    assert [c["workers"] for c in report["cases"]] == [1, 2]
+    assert report["cases"][0]["speed_up"] == 1.0 and report["cases"][1]["speed_up"] > 0
+    assert "| 2 |" in (out / "bench_sweep.md").read_text() and "Load average" in result.stdout

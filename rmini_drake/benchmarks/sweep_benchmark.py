@@ -1,0 +1,60 @@
+"""Speed-up of a sweep on 2 workers over 1 (the same trials, the same machine, back to back).
+
+Each trial simulates a fixed span (no stop at first contact, so every trial does the same
+work). The 1-worker and 2-worker runs go into fresh folders, so nothing is skipped. The
+machine's load average before and after is reported with the figures: on a shared
+machine another job's load shows up as a lower speed-up.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+from rmini_drake.sweep.engine import run_trials
+from rmini_drake.sweep.spec import SweepSpec, expand
+
+
+def benchmark_trials(scenario: Path, trials: int, duration_s: float):
+    spec = SweepSpec(name="bench_sweep", scenario=scenario, seeds=tuple(range(1, trials + 1)), duration_s=duration_s,
+                     fixed={"stop_on_first_collision": False}, random_obstacle_phase=True)
+    return expand(spec, str(scenario))
+
+
+def run_sweep_benchmark(scenario: Path, *, trials: int, duration_s: float, worker_counts=(1, 2),
+                        say=print) -> dict:
+    cases = []
+    load_before = os.getloadavg()
+    for workers in worker_counts:
+        with tempfile.TemporaryDirectory(prefix=f"rmini-bench-sweep-{workers}-") as folder:
+            began = time.perf_counter()
+            result = run_trials(benchmark_trials(scenario, trials, duration_s), Path(folder), workers=workers,
+                                progress=False, say=lambda _: None)
+            wall = time.perf_counter() - began
+        if result.failed:
+            raise RuntimeError(f"{result.failed} benchmark trials failed")
+        cases.append({"workers": workers, "wall_s": wall, "trials_per_minute": 60.0 * trials / wall})
+        say(f"{workers} worker{'s' if workers > 1 else ''}: {trials} trials of {duration_s:g} sim s in {wall:.1f} s")
+    base = cases[0]["wall_s"]
+    for case in cases:
+        case["speed_up"] = base / case["wall_s"]
+    return {"scenario": str(scenario), "trials": trials, "duration_s": duration_s, "cases": cases,
+            "machine": {"cpus": os.cpu_count(), "usable_cpus": len(os.sched_getaffinity(0)),
+                        "load_average_before": load_before, "load_average_after": os.getloadavg(),
+                        "python": platform.python_version()}}
+
+
+def format_report(report: dict) -> str:
+    lines = [f"Sweep speed-up: {report['trials']} trials of {report['duration_s']:g} sim s "
+             f"({Path(report['scenario']).name}, full duration), back to back on {report['machine']['usable_cpus']} "
+             f"usable cores", "", "| workers | wall (s) | trials/min | speed-up |", "|---|---|---|---|"]
+    for case in report["cases"]:
+        lines.append(f"| {case['workers']} | {case['wall_s']:.1f} | {case['trials_per_minute']:.2f} | "
+                     f"{case['speed_up']:.2f}x |")
+    before = ", ".join(f"{v:.2f}" for v in report["machine"]["load_average_before"])
+    after = ", ".join(f"{v:.2f}" for v in report["machine"]["load_average_after"])
+    lines += ["", f"Load average (1, 5, 15 min) before: {before}; after: {after}."]
+    return "\n".join(lines) + "\n"
