@@ -54,8 +54,9 @@ def _client(workers: int | None, scheduler: str | None):
     if scheduler:
         try:
             client = Client(scheduler, timeout="20s")
-        except (OSError, TimeoutError) as error:
-            raise RminiUserError(f"--scheduler {scheduler}: cannot reach a Dask scheduler ({error})") from None
+        except (OSError, TimeoutError, ValueError) as error:
+            reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+            raise RminiUserError(f"--scheduler {scheduler}: cannot reach a Dask scheduler ({reason})") from None
         return client, None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address="127.0.0.1:0", scheduler_port=0, memory_limit=0,

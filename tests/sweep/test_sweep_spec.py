@@ -66,3 +66,9 @@ def test_bad_sweep_file_is_a_one_line_error_before_anything_runs(tmp_path, text,
 def test_bad_workers_is_a_one_line_error(tmp_path):
     result = run_rmini("sweep", write_sweep(tmp_path), "--workers", "0", "--output", tmp_path / "out")
     assert_one_line_error(result, "--workers must be positive")
+
+
+def test_unreachable_scheduler_is_a_one_line_error(tmp_path):
+    result = run_rmini("sweep", write_sweep(tmp_path), "--scheduler", "tcp://127.0.0.1:9", "--output",
+                       tmp_path / "out", "--no-progress", timeout=120)
+    assert_one_line_error(result, "--scheduler tcp://127.0.0.1:9", "cannot reach a Dask scheduler")
