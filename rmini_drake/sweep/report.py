@@ -173,6 +173,7 @@ def format_markdown(name: str, groups: list[Group], total: int, wall_note: str =
                 lines.append(f"| {g.label} | {'obstacle entry' if from_entry else 'start'} | {_fmt(c.median)} | "
                              f"{_fmt(c.q1)} | {_fmt(c.q3)} | {_fmt(c.nc_fraction, 2)} | {_fmt(c.ks, 2)} | "
                              f"{_fmt(c.p, 3)} |")
+        lines += _pooled_comparison(paper_groups, reference)
         causes: dict[str, int] = {}
         for g in paper_groups:
             for r in g.rows:
@@ -191,6 +192,29 @@ def format_markdown(name: str, groups: list[Group], total: int, wall_note: str =
     if wall_note:
         lines += ["", wall_note]
     return "\n".join(lines) + "\n"
+
+
+def _pooled_comparison(groups: list[Group], reference: np.ndarray) -> list[str]:
+    """Each value of each grid key, pooled over the other keys, against the paper's 20 values."""
+    keys = [k for k in groups[0].values if len({str(g.values.get(k)) for g in groups}) > 1] if groups else []
+    if not keys or len(groups) < 2:
+        return []
+    lines = ["", "Pooled over the other grid keys (each value of one key, all its runs):", "",
+             "| key = value | runs | collided | counted from | median s | q1 s | q3 s | NC fraction | KS | p |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for key in keys:
+        for value in dict.fromkeys(str(g.values.get(key)) for g in groups):
+            pooled = Group(f"{key.split('.')[-1]} = {value}", {})
+            for g in groups:
+                if str(g.values.get(key)) == value:
+                    pooled.rows += g.rows
+            collided = sum(1 for r in pooled.rows if r.get("collided"))
+            for from_entry in (False, True):
+                c = compare(_times(pooled, from_entry), reference)
+                lines.append(f"| {pooled.label} | {len(pooled.rows)} | {collided} | "
+                             f"{'obstacle entry' if from_entry else 'start'} | {_fmt(c.median)} | {_fmt(c.q1)} | "
+                             f"{_fmt(c.q3)} | {_fmt(c.nc_fraction, 2)} | {_fmt(c.ks, 2)} | {_fmt(c.p, 3)} |")
+    return lines
 
 
 def write_plots(output: Path, groups: list[Group]) -> None:
