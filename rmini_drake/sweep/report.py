@@ -238,7 +238,7 @@ def write_plots(output: Path, groups: list[Group]) -> None:
         ax.set_xlabel("time to first collision (s) from " + ("the obstacle's entry" if from_entry else "the start"))
         ax.grid(True, alpha=0.3)
     axes[0].set_ylabel("fraction of runs collided (NC = censored)")
-    axes[1].legend(fontsize=7, loc="lower right")
+    axes[0].legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     _save(fig, output / "cdf_time_to_first_collision.png")
 
