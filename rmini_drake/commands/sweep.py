@@ -33,8 +33,11 @@ def run(args) -> int:
     output = args.output or output_folder_for(spec.name)
     result = run_trials(trials, output, workers=args.workers, scheduler=args.scheduler,
                         progress=not args.no_progress)
-    note = (f"Last run: {result.done} trials done and {result.failed} failed in {result.wall_s:.0f} s on "
-            f"{result.workers} workers; {result.skipped} were already finished.")
+    if result.done or result.failed:
+        note = (f"Last run: {result.done} trials done and {result.failed} failed in {result.wall_s:.0f} s on "
+                f"{result.workers} workers; {result.skipped} were already finished.")
+    else:
+        note = f"All {result.total} trials were already finished: this report is made from their summaries."
     groups = write_report(spec.name, trials, output, note)
     print(note)
     for group in groups:
