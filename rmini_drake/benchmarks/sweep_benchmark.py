@@ -14,6 +14,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from rmini_drake.sweep.engine import run_trials
 from rmini_drake.sweep.spec import SweepSpec, expand
 
@@ -24,11 +26,12 @@ def benchmark_trials(scenario: Path, trials: int, duration_s: float):
     return expand(spec, str(scenario))
 
 
-def run_sweep_benchmark(scenario: Path, *, trials: int, duration_s: float, worker_counts=(1, 2),
+def run_sweep_benchmark(scenario: Path, *, trials: int, duration_s: float, repeats: int = 2,
                         say=print) -> dict:
+    """1 worker, then 2, `repeats` times alternating (so a change in the machine's load hits both)."""
     cases = []
     load_before = os.getloadavg()
-    for workers in worker_counts:
+    for workers in (1, 2) * repeats:
         with tempfile.TemporaryDirectory(prefix=f"rmini-bench-sweep-{workers}-") as folder:
             began = time.perf_counter()
             result = run_trials(benchmark_trials(scenario, trials, duration_s), Path(folder), workers=workers,
@@ -36,12 +39,17 @@ def run_sweep_benchmark(scenario: Path, *, trials: int, duration_s: float, worke
             wall = time.perf_counter() - began
         if result.failed:
             raise RuntimeError(f"{result.failed} benchmark trials failed")
-        cases.append({"workers": workers, "wall_s": wall, "trials_per_minute": 60.0 * trials / wall})
-        say(f"{workers} worker{'s' if workers > 1 else ''}: {trials} trials of {duration_s:g} sim s in {wall:.1f} s")
-    base = cases[0]["wall_s"]
-    for case in cases:
-        case["speed_up"] = base / case["wall_s"]
+        cases.append({"workers": workers, "wall_s": wall, "trials_s": result.trials_s,
+                      "trials_per_minute": 60.0 * trials / wall})
+        say(f"{workers} worker{'s' if workers > 1 else ''}: {trials} trials of {duration_s:g} sim s in {wall:.1f} s "
+            f"({result.trials_s:.1f} s from first submission to last result)")
+    summary = {}
+    for key in ("wall_s", "trials_s"):
+        one = float(np.median([c[key] for c in cases if c["workers"] == 1]))
+        two = float(np.median([c[key] for c in cases if c["workers"] == 2]))
+        summary[key] = {"one_worker": one, "two_workers": two, "speed_up": one / two}
     return {"scenario": str(scenario), "trials": trials, "duration_s": duration_s, "cases": cases,
+            "median": summary,
             "machine": {"cpus": os.cpu_count(), "usable_cpus": len(os.sched_getaffinity(0)),
                         "load_average_before": load_before, "load_average_after": os.getloadavg(),
                         "python": platform.python_version()}}
@@ -50,10 +58,15 @@ def run_sweep_benchmark(scenario: Path, *, trials: int, duration_s: float, worke
 def format_report(report: dict) -> str:
     lines = [f"Sweep speed-up: {report['trials']} trials of {report['duration_s']:g} sim s "
              f"({Path(report['scenario']).name}, full duration), back to back on {report['machine']['usable_cpus']} "
-             f"usable cores", "", "| workers | wall (s) | trials/min | speed-up |", "|---|---|---|---|"]
+             f"usable cores, 1 and 2 workers alternating", "",
+             "| workers | wall (s) | trials/min | first submission to last result (s) |", "|---|---|---|---|"]
     for case in report["cases"]:
         lines.append(f"| {case['workers']} | {case['wall_s']:.1f} | {case['trials_per_minute']:.2f} | "
-                     f"{case['speed_up']:.2f}x |")
+                     f"{case['trials_s']:.1f} |")
+    wall, trials = report["median"]["wall_s"], report["median"]["trials_s"]
+    lines += ["", f"Speed-up of 2 workers over 1 (medians): {wall['speed_up']:.2f}x on the whole command "
+              f"({wall['one_worker']:.1f} s / {wall['two_workers']:.1f} s), {trials['speed_up']:.2f}x on the trials "
+              f"alone ({trials['one_worker']:.1f} s / {trials['two_workers']:.1f} s, without the cluster's start-up)."]
     before = ", ".join(f"{v:.2f}" for v in report["machine"]["load_average_before"])
     after = ", ".join(f"{v:.2f}" for v in report["machine"]["load_average_after"])
     lines += ["", f"Load average (1, 5, 15 min) before: {before}; after: {after}."]

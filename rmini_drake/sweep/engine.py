@@ -36,6 +36,7 @@ class SweepRun:
     wall_s: float
     workers: int
     dashboard: str | None
+    trials_s: float = 0.0  # from the first submission to the last result (no cluster start-up)
 
 
 def default_workers() -> int:
@@ -97,6 +98,7 @@ def run_trials(trials: list[Trial], output: Path, *, workers: int | None = None,
             dashboard = client.dashboard_link
             say(f"dask: {client.scheduler.address} with {n} worker{'s' if n != 1 else ''}"
                 + (f"; dashboard {dashboard}" if dashboard else ""))
+            submitted = time.perf_counter()
             futures = {client.submit(run_trial, t, timeout_s, key=f"trial-{t.id}", pure=False): t for t in pending}
             done = failed = 0
             bar = tqdm(total=len(trials), initial=skipped, desc="trials", unit="trial", disable=not progress,
@@ -116,7 +118,8 @@ def run_trials(trials: list[Trial], output: Path, *, workers: int | None = None,
                 future.release()
                 bar.update(1)
             bar.close()
-            return SweepRun(len(trials), skipped, done, failed, time.perf_counter() - began, n, dashboard)
+            return SweepRun(len(trials), skipped, done, failed, time.perf_counter() - began, n, dashboard,
+                            trials_s=time.perf_counter() - submitted)
         finally:
             client.close()
             if cluster is not None:

@@ -52,9 +52,12 @@ def test_bench_sweep_reports_both_worker_counts(tmp_path):
     from helpers import run_rmini
 
     out = tmp_path / "bench"
-    result = run_rmini("bench-sweep", "--trials", "2", "--duration", "1", "--output", out, timeout=300)
+    result = run_rmini("bench-sweep", "--trials", "2", "--duration", "1", "--repeats", "1", "--output", out,
+                       timeout=300)
     assert result.returncode == 0, result.stderr
     report = json.loads((out / "bench_sweep.json").read_text())
     assert [c["workers"] for c in report["cases"]] == [1, 2]
-    assert report["cases"][0]["speed_up"] == 1.0 and report["cases"][1]["speed_up"] > 0
-    assert "| 2 |" in (out / "bench_sweep.md").read_text() and "Load average" in result.stdout
+    median = report["median"]["wall_s"]
+    assert median["speed_up"] == median["one_worker"] / median["two_workers"]
+    assert all(c["trials_s"] <= c["wall_s"] for c in report["cases"])
+    assert "Speed-up of 2 workers over 1" in (out / "bench_sweep.md").read_text() and "Load average" in result.stdout
