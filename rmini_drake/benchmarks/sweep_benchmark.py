@@ -1,5 +1,8 @@
 """Speed-up of a sweep on 2 workers over 1 (the same trials, the same machine, back to back).
 
+The trials' CPU time is measured too: CPU / wall is the number of cores the machine
+actually gave the sweep, which bounds the speed-up on a shared machine.
+
 Each trial simulates a fixed span (no stop at first contact, so every trial does the same
 work). The 1-worker and 2-worker runs go into fresh folders, so nothing is skipped. The
 machine's load average before and after is reported with the figures: on a shared
@@ -40,7 +43,8 @@ def run_sweep_benchmark(scenario: Path, *, trials: int, duration_s: float, repea
         if result.failed:
             raise RuntimeError(f"{result.failed} benchmark trials failed")
         cases.append({"workers": workers, "wall_s": wall, "trials_s": result.trials_s,
-                      "trials_per_minute": 60.0 * trials / wall})
+                      "trials_per_minute": 60.0 * trials / wall, "trials_cpu_s": result.cpu_s,
+                      "cores_obtained": result.cpu_s / result.trials_s})
         say(f"{workers} worker{'s' if workers > 1 else ''}: {trials} trials of {duration_s:g} sim s in {wall:.1f} s "
             f"({result.trials_s:.1f} s from first submission to last result)")
     summary = {}
@@ -59,15 +63,18 @@ def format_report(report: dict) -> str:
     lines = [f"Sweep speed-up: {report['trials']} trials of {report['duration_s']:g} sim s "
              f"({Path(report['scenario']).name}, full duration), back to back on {report['machine']['usable_cpus']} "
              f"usable cores, 1 and 2 workers alternating", "",
-             "| workers | wall (s) | trials/min | first submission to last result (s) |", "|---|---|---|---|"]
+             "| workers | wall (s) | trials/min | first submission to last result (s) | trials' CPU (s) | "
+             "cores obtained |", "|---|---|---|---|---|---|"]
     for case in report["cases"]:
         lines.append(f"| {case['workers']} | {case['wall_s']:.1f} | {case['trials_per_minute']:.2f} | "
-                     f"{case['trials_s']:.1f} |")
+                     f"{case['trials_s']:.1f} | {case['trials_cpu_s']:.1f} | {case['cores_obtained']:.2f} |")
     wall, trials = report["median"]["wall_s"], report["median"]["trials_s"]
     lines += ["", f"Speed-up of 2 workers over 1 (medians): {wall['speed_up']:.2f}x on the whole command "
               f"({wall['one_worker']:.1f} s / {wall['two_workers']:.1f} s), {trials['speed_up']:.2f}x on the trials "
               f"alone ({trials['one_worker']:.1f} s / {trials['two_workers']:.1f} s, without the cluster's start-up)."]
     before = ", ".join(f"{v:.2f}" for v in report["machine"]["load_average_before"])
     after = ", ".join(f"{v:.2f}" for v in report["machine"]["load_average_after"])
+    lines += ["", "Cores obtained = the trials' CPU time / their wall time: what the machine gave the sweep; "
+              "on a shared machine 2 workers get fewer than 2 cores, and the speed-up follows."]
     lines += ["", f"Load average (1, 5, 15 min) before: {before}; after: {after}."]
     return "\n".join(lines) + "\n"

@@ -37,6 +37,7 @@ class SweepRun:
     workers: int
     dashboard: str | None
     trials_s: float = 0.0  # from the first submission to the last result (no cluster start-up)
+    cpu_s: float = 0.0  # CPU time of this run's trials' processes
 
 
 def default_workers() -> int:
@@ -101,6 +102,7 @@ def run_trials(trials: list[Trial], output: Path, *, workers: int | None = None,
             submitted = time.perf_counter()
             futures = {client.submit(run_trial, t, timeout_s, key=f"trial-{t.id}", pure=False): t for t in pending}
             done = failed = 0
+            cpu = 0.0
             bar = tqdm(total=len(trials), initial=skipped, desc="trials", unit="trial", disable=not progress,
                        file=sys.stderr)
             for future in as_completed(futures):
@@ -114,12 +116,13 @@ def run_trials(trials: list[Trial], output: Path, *, workers: int | None = None,
                     say(f"trial {trial.id} failed: {message}")
                 else:
                     done += 1
+                    cpu += result.get("cpu_s") or 0.0
                     store.record_done(trial, result, session)
                 future.release()
                 bar.update(1)
             bar.close()
             return SweepRun(len(trials), skipped, done, failed, time.perf_counter() - began, n, dashboard,
-                            trials_s=time.perf_counter() - submitted)
+                            trials_s=time.perf_counter() - submitted, cpu_s=cpu)
         finally:
             client.close()
             if cluster is not None:

@@ -54,7 +54,7 @@ class SweepStore:
         for name, data in result["files"].items():
             atomic_write(folder / f"{name}.gz", lambda tmp, data=data: tmp.write_bytes(data))
         meta = dict(trial.describe(), status="done", session=session, worker=result["worker"],
-                    trial_wall_s=result["wall_s"])
+                    trial_wall_s=result["wall_s"], trial_cpu_s=result.get("cpu_s"))
         atomic_write_text(folder / "trial.json", json.dumps(meta, indent=1, default=str) + "\n")
         atomic_write_text(folder / "summary.json", json.dumps(result["summary"], indent=2) + "\n")
         (folder / "failed.json").unlink(missing_ok=True)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import gzip
 import json
 import os
+import resource
 import socket
 import subprocess
 import sys
@@ -45,7 +46,7 @@ def set_argument(value) -> str:
 
 
 def run_trial(trial, timeout_s: float | None = None) -> dict:
-    """Runs one trial; returns {summary, files, worker, wall_s}. Raises TrialFailed."""
+    """Runs one trial; returns {summary, files, worker, wall_s, cpu_s (the child's CPU time)}. Raises TrialFailed."""
     began = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix=f"rmini-trial-{trial.id}-") as scratch:
         scenario = Path(scratch) / trial.scenario_name
@@ -56,11 +57,14 @@ def run_trial(trial, timeout_s: float | None = None) -> dict:
         for key, value in trial.overrides.items():
             command += ["--set", f"{key}={set_argument(value)}"]
         env = dict(os.environ, RMINI_TRIAL_PARENT=str(os.getpid()), DRAKE_NUM_THREADS="1", OMP_NUM_THREADS="1")
+        cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             completed = subprocess.run(command, capture_output=True, text=True, env=env, timeout=timeout_s,
                                        stdin=subprocess.DEVNULL)
         except subprocess.TimeoutExpired:
             raise TrialFailed(f"trial {trial.id} timed out after {timeout_s:.0f} s") from None
+        cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)  # one task at a time per worker: this child's
+        cpu_s = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
         if completed.returncode != 0:
             lines = [line for line in completed.stderr.strip().splitlines() if line.strip()]
             last = lines[-1] if lines else "(no error output)"
@@ -69,4 +73,4 @@ def run_trial(trial, timeout_s: float | None = None) -> dict:
         files = {name: gzip.compress((output / name).read_bytes())
                  for name in ("legs.json", "timeseries.csv", "replay.html") if (output / name).is_file()}
     return {"summary": summary, "files": files, "worker": f"{socket.gethostname()}:{os.getpid()}",
-            "wall_s": time.perf_counter() - began}
+            "wall_s": time.perf_counter() - began, "cpu_s": cpu_s}
