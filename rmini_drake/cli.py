@@ -11,6 +11,7 @@ from rmini_drake.commands import (
     bench,
     bench_ik,
     bench_sim,
+    bench_sweep,
     command_peer,
     diagram,
     driver,
@@ -18,10 +19,12 @@ from rmini_drake.commands import (
     experiment,
     model,
     run,
+    sweep,
 )
 from rmini_drake.errors import RminiUserError
 
-COMMANDS = [model, run, experiment, bench, bench_ik, bench_sim, diagram, driver, emulate_arm, command_peer]
+COMMANDS = [model, run, experiment, sweep, bench, bench_ik, bench_sim, bench_sweep, diagram, driver, emulate_arm,
+            command_peer]
 
 
 def build_parser() -> argparse.ArgumentParser:

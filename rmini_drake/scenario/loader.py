@@ -9,6 +9,7 @@ unreachable or in collision.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,8 +27,8 @@ from rmini_drake.planning.motion_planner import check_planner_name
 from rmini_drake.planning.world import CollisionSettings, PlanningWorld
 from rmini_drake.poses import pose_from_paper_form
 from rmini_drake.robot_description import RobotDescription, load_robot_description
+from rmini_drake.scenario.overlay import load_with_overrides
 from rmini_drake.scenario.schema import Scenario, TargetSpec
-from rmini_drake.scenario.typed_yaml import load_typed_yaml
 from rmini_drake.scene import HarmonicMotion, MovingObstacleDef, PlacedObstacle, ShapeSpec, WaypointMotion
 
 __all__ = ["LoadedScenario", "MovingObstacleDef", "PlanningProblem", "build_planning_problem", "load_scenario"]
@@ -94,10 +95,11 @@ def _load_robot_model(source: str, scenario_path: Path, text: str) -> tuple[Path
     return path, load_robot_description(description_path)
 
 
-def load_scenario(path: Path | str) -> LoadedScenario:
-    """Reads and validates a scenario file."""
+def load_scenario(path: Path | str, *, overrides: Mapping[str, object] | None = None) -> LoadedScenario:
+    """Reads and validates a scenario file, with `overrides` ({dotted key: value}, as `rmini run
+    --set` takes them) laid over it first (rmini_drake/scenario/overlay.py)."""
     path = Path(path)
-    spec = load_typed_yaml(path, Scenario)
+    spec = load_with_overrides(path, Scenario, overrides)
     source = str(path)
     if not spec.name:
         spec = dataclasses.replace(spec, name=path.stem)
