@@ -66,7 +66,7 @@ def test_dense_recheck_counts_configurations_in_collision():
 
     from rmini_drake.benchmarks.planner_benchmark import dense_colliding_samples
     from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
-    from rmini_drake.shapes import ShapeSpec
+    from rmini_drake.scene import ShapeSpec
     plate = PlacedObstacle("plate", ShapeSpec("box", (0.6, 0.002, 1.0)), RigidTransform([0.4, 0.0, 0.5]))
     world = PlanningWorld([plate], settings=CollisionSettings(margin=1e-9))
     qa = np.array([0.6, np.pi / 2, np.pi, 0, np.pi, 0])

@@ -21,7 +21,6 @@ def add_parser(subparsers):
 def run(args) -> int:
     from rmini_drake.atomic_files import atomic_write_text
     from rmini_drake.benchmarks.sweep_benchmark import format_report, run_sweep_benchmark
-    from rmini_drake.paths import REPO_ROOT
 
     if args.trials <= 0:
         raise RminiUserError(f"--trials must be positive, got {args.trials}")
@@ -29,7 +28,9 @@ def run(args) -> int:
         raise RminiUserError(f"--repeats must be positive, got {args.repeats}")
     if not args.duration > 0:
         raise RminiUserError(f"--duration must be positive, got {args.duration}")
-    scenario = args.scenario or REPO_ROOT / "scenarios" / "seed_dynamic_50.yaml"
+    scenario = args.scenario or Path("scenarios") / "seed_dynamic_50.yaml"  # from a checkout's root
+    if not Path(scenario).is_file():
+        raise RminiUserError(f"scenario not found: {scenario} (give one: rmini bench-sweep SCENARIO)")
     report = run_sweep_benchmark(scenario, trials=args.trials, duration_s=args.duration, repeats=args.repeats)
     text = format_report(report)
     atomic_write_text(args.output / "bench_sweep.json", json.dumps(report, indent=1) + "\n")

@@ -16,6 +16,7 @@ def add_parser(subparsers):
     parser.add_argument("--duration", type=float, default=None, help="simulated seconds (overrides duration_s)")
     parser.add_argument("--seed", type=int, default=None, help="planner seed (overrides planner.seed)")
     parser.add_argument("--speed", type=float, default=None, help="speed scaling in (0, 1] (overrides speed_scaling)")
+    parser.add_argument("--mode", default=None, help="planning mode: paper or predictive (overrides planning.mode)")
     parser.add_argument("--output", type=Path, default=None, help="output folder (default results/<name>)")
     parser.add_argument("--meshcat", action="store_true",
                         help="serve the live scene in meshcat and run at real time (prints the URL)")
@@ -32,7 +33,7 @@ def add_parser(subparsers):
     parser.set_defaults(func=run)
 
 
-def shortcut_overrides(*, duration=None, seed=None, speed=None, replay=None) -> dict:
+def shortcut_overrides(*, duration=None, seed=None, speed=None, replay=None, mode=None) -> dict:
     """The shortcut flags as overlay entries ({dotted key: value}), each checked with its flag's name."""
     overrides: dict = {}
     if duration is not None:
@@ -47,6 +48,8 @@ def shortcut_overrides(*, duration=None, seed=None, speed=None, replay=None) -> 
         overrides["speed_scaling"] = float(speed)
     if replay is not None:
         overrides["output.replay"] = bool(replay)
+    if mode is not None:
+        overrides["planning.mode"] = str(mode)  # the loader checks the name against the mode registry
     return overrides
 
 
@@ -57,7 +60,7 @@ def run_overrides(args) -> dict:
 
     sets = parse_assignments(args.set or [])
     overrides = shortcut_overrides(duration=args.duration, seed=args.seed, speed=args.speed,
-                                   replay=False if args.no_replay else None)
+                                   replay=False if args.no_replay else None, mode=args.mode)
     if args.obstacle_phase is not None or args.lcm_url is not None:
         spec = load_with_overrides(args.scenario, Scenario, sets)
         if args.obstacle_phase is not None:

@@ -26,6 +26,7 @@ from typing import Protocol
 # name -> "module:Class"; a new mode is one line here and one module beside paper.py.
 MODES = {
     "paper": "rmini_drake.modes.paper:PaperMode",
+    "predictive": "rmini_drake.modes.predictive:PredictiveMode",
 }
 MODE_NAMES = tuple(MODES)
 

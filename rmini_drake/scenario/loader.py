@@ -210,8 +210,42 @@ def _validate_run_settings(source: str, spec: Scenario) -> None:
                 raise located(source, f"hardware.{field_name}", f"must be positive, got {getattr(hw, field_name)}")
         if not (hw.command_channel and hw.status_channel) or hw.command_channel == hw.status_channel:
             raise located(source, "hardware", "command_channel and status_channel must be two different names")
+    _validate_perception(source, spec)
     if spec.output.replay_fps <= 0:
         raise located(source, "output.replay_fps", f"must be positive, got {spec.output.replay_fps}")
+
+
+def _validate_perception(source: str, spec: Scenario) -> None:
+    """The perception and predictive blocks: rates positive, noise and latency >= 0, dropout in [0, 1)."""
+    p = spec.perception
+    if not (np.isfinite(p.rate_hz) and p.rate_hz > 0):
+        raise located(source, "perception.rate_hz", f"must be a positive rate in Hz, got {p.rate_hz}")
+    for field_name in ("noise_std_m", "latency_s"):
+        value = getattr(p, field_name)
+        if not (np.isfinite(value) and value >= 0):
+            raise located(source, f"perception.{field_name}", f"must be >= 0, got {value}")
+    if not (np.isfinite(p.dropout) and 0 <= p.dropout < 1):
+        raise located(source, "perception.dropout", f"must be in [0, 1) (a fraction of measurements lost), "
+                      f"got {p.dropout}")
+    q = spec.predictive
+    if q.planner:
+        try:
+            check_planner_name(q.planner)
+        except RminiUserError as error:
+            raise located(source, "predictive.planner", str(error)) from None
+    for field_name in ("recheck_rate_hz", "hold_horizon_s", "confidence", "max_obstacle_speed_mps"):
+        value = getattr(q, field_name)
+        if not (np.isfinite(value) and value > 0):
+            raise located(source, f"predictive.{field_name}", f"must be positive, got {value}")
+    if q.recheck_rate_hz < 50:
+        raise located(source, "predictive.recheck_rate_hz",
+                      f"must be at least 50 Hz (how often the committed command is re-checked), "
+                      f"got {q.recheck_rate_hz}")
+    for field_name in ("max_wait_s", "accept_margin_m", "react_margin_m", "min_speed_bound_mps",
+                       "min_accel_bound_mps2"):
+        value = getattr(q, field_name)
+        if not (np.isfinite(value) and value >= 0):
+            raise located(source, f"predictive.{field_name}", f"must be >= 0, got {value}")
 
 
 @dataclass

@@ -80,6 +80,9 @@ class PlanningModeSpec:
 
     mode 'paper': each leg is planned on a snapshot of the obstacles taken when the leg
     starts and nothing is re-checked while it runs (the paper's Algorithm 3).
+    mode 'predictive': obstacles are known only through the ObstacleSensor (`perception`);
+    legs are planned in space and time against the estimator's prediction and the committed
+    command is re-checked at `predictive.recheck_rate_hz` (rmini_drake/predictive).
     latency 'measured': a plan requested at sim time t takes effect at t + its measured
     wall time (planning + trajectory generation); 'fixed': at t + fixed_latency_s, for
     deterministic runs.
@@ -89,6 +92,35 @@ class PlanningModeSpec:
     latency: str = "fixed"
     fixed_latency_s: float = 0.05
     retry_delay_s: float = 0.1  # after a failed leg, hold this long before planning again
+
+
+@dataclass
+class PerceptionSpec:
+    """What the obstacle sensor delivers (predictive mode): ObstacleSensor's settings."""
+
+    rate_hz: float = 30.0  # obstacle pose measurements per second
+    noise_std_m: float = 0.0  # Gaussian noise on each measured position, per axis
+    latency_s: float = 0.0  # age of a measurement when it arrives
+    dropout: float = 0.0  # fraction of measurements lost, in [0, 1)
+
+
+@dataclass
+class PredictiveSpec:
+    """The predictive mode's knobs (defaults suit the r_mini cell; see rmini_drake/predictive)."""
+
+    # The joint-space planner for its legs ("" = the scenario's planner.name): a leg is planned
+    # on the spot, so the fastest one (RRTConnect) by default.
+    planner: str = "RRTConnect"
+    recheck_rate_hz: float = 50.0  # re-check of the committed command against the latest prediction
+    hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
+    max_wait_s: float = 3.0  # latest start delay a leg may choose
+    accept_margin_m: float = 0.03  # new legs keep this beyond the predicted occupancy (hysteresis over react_margin_m)
+    react_margin_m: float = 0.005  # the committed command is replaced when it would come closer
+    min_speed_bound_mps: float = 0.2  # floors of the learnt obstacle speed/acceleration bounds
+    min_accel_bound_mps2: float = 0.2
+    confidence: float = 3.0  # sigma multiplier of the prediction's radii
+    max_obstacle_speed_mps: float = 3.0  # no obstacle is faster: bounds a velocity not yet measured
+    learn_periodic: bool = True  # learn a periodic model when an obstacle's motion repeats
 
 
 @dataclass
@@ -133,6 +165,8 @@ class Scenario:
     duration_s: float = 300.0
     stop_on_first_collision: bool = True
     simulation: SimulationSpec = field(default_factory=SimulationSpec)
+    perception: PerceptionSpec = field(default_factory=PerceptionSpec)  # what the obstacle sensor delivers
+    predictive: PredictiveSpec = field(default_factory=PredictiveSpec)  # planning.mode: predictive's knobs
     output: OutputSpec = field(default_factory=OutputSpec)
     hardware: HardwareSpec | None = None  # present: the scenario can run on the physical arm
 

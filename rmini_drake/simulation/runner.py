@@ -57,6 +57,15 @@ class RunSummary:
     wall_time_s: float
     real_time_factor: float
     wall_time_breakdown_s: dict
+    legs_per_minute: float = 0.0
+    time_below_2cm_s: float = 0.0  # arm-obstacle clearance (true geometry, the monitor's log) under 2 cm
+    time_stopped_s: float = 0.0  # the position command held still (waiting, stopped, parked)
+    replans: int = 0  # predictive mode: legs replaced mid-way by a new plan
+    retreats: int = 0  # predictive mode: moves to a refuge pose
+    stops: int = 0  # predictive mode: brakes to a stop that was predicted safe to stay at
+    recheck_latency_p95_s: float | None = None  # predictive mode: one re-check of the committed command
+    replan_latency_p95_s: float | None = None  # leg starts and reactions (paper mode: its leg planning)
+    mode_compute_share: float | None = None  # the mode's wall time / simulated time
 
     def paragraph(self) -> str:
         outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s "
@@ -69,8 +78,11 @@ class RunSummary:
         return (f"{self.scenario} (seed {self.seed}, {self.mode} mode, {self.planner}, speed {self.speed_scaling:g}): "
                 f"the arm {outcome}; {clearance}; {self.legs_completed} legs "
                 f"completed, {self.legs_failed} failed; planning median "
-                f"{_fmt_ms(self.planning_time_median_s)}, p95 {_fmt_ms(self.planning_time_p95_s)}. "
-                f"Simulated {self.duration_run_s:.1f} s in {self.wall_time_s:.1f} s of wall time "
+                f"{_fmt_ms(self.planning_time_median_s)}, p95 {_fmt_ms(self.planning_time_p95_s)}; "
+                f"{self.legs_per_minute:.1f} legs/min"
+                + (f"; {self.replans} replans, {self.stops} stops, {self.retreats} retreats; re-check p95 "
+                   f"{_fmt_ms(self.recheck_latency_p95_s)}" if self.mode == "predictive" else "")
+                + f". Simulated {self.duration_run_s:.1f} s in {self.wall_time_s:.1f} s of wall time "
                 f"({self.real_time_factor:.1f}x real time).")
 
 
@@ -190,7 +202,8 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
                                 distances=sim.monitor.distances.by_name)
     summary = RunSummary(
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
-        planner=spec.planner.name, latency_model=spec.planning.latency, duration_requested_s=spec.duration_s,
+        planner=_planner_name(spec),
+        latency_model=spec.planning.latency, duration_requested_s=spec.duration_s,
         duration_run_s=float(run_s), collided=contact_time is not None, time_to_first_collision_s=contact_time,
         first_collision_with=contact_with, collision_cause=cause, station_fault=_fault_text(ran.fault_code),
         min_clearance_m=sim.monitor.min_clearance(monitor_context),
@@ -199,8 +212,44 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
         planning_time_p95_s=float(np.percentile(planning_walls, 95)) if planning_walls else None,
         wall_time_s=0.0, real_time_factor=0.0,
         wall_time_breakdown_s={"setup": built.setup_s, "simulate": ran.simulate_s,
-                               "of_which_planning": float(sum(planning_walls))})
+                               "of_which_planning": float(sum(planning_walls))},
+        **_mode_figures(sim, context, planning_walls, float(run_s), planner_state.legs_completed))
     return summary, planner_state
+
+
+def _planner_name(spec) -> str:
+    if spec.planning.mode == "predictive":
+        return spec.predictive.planner or spec.planner.name
+    return spec.planner.name
+
+
+def _p95(values) -> float | None:
+    return float(np.percentile(values, 95)) if len(values) else None
+
+
+def _mode_figures(sim: SimulationDiagram, context, planning_walls, run_s: float, legs: int) -> dict:
+    """The cycle-rate, clearance and compute figures of a run, for either mode."""
+    command = sim.loggers["command"].FindLog(context)
+    times, q = command.sample_times(), command.data()
+    keep = times <= run_s + 1e-9
+    steps = np.diff(times[keep])
+    still = np.max(np.abs(np.diff(q[:, keep], axis=1)), axis=0) < 1e-7 if keep.sum() > 1 else np.zeros(0, bool)
+    clearance = sim.loggers["clearance"].FindLog(context)
+    c_keep = clearance.sample_times() <= run_s + 1e-9
+    c_steps = np.diff(clearance.sample_times()[c_keep], append=clearance.sample_times()[c_keep][-1:]) \
+        if c_keep.any() else np.zeros(0)
+    below = clearance.data()[0, c_keep] < 0.02 if c_keep.any() else np.zeros(0, bool)
+    figures = dict(legs_per_minute=60.0 * legs / run_s if run_s > 0 else 0.0,
+                   time_below_2cm_s=float(np.sum(c_steps[below])), time_stopped_s=float(np.sum(steps[still])),
+                   replan_latency_p95_s=_p95(planning_walls),
+                   mode_compute_share=float(sum(planning_walls)) / run_s if run_s > 0 else None)
+    metrics = getattr(sim.planner, "metrics", None)  # the predictive planner's record
+    if metrics is not None:
+        figures.update(replans=metrics.replans, retreats=metrics.retreats, stops=metrics.stops,
+                       recheck_latency_p95_s=_p95(metrics.recheck_walls),
+                       replan_latency_p95_s=_p95(metrics.replan_walls),
+                       mode_compute_share=metrics.wall_total_s / run_s if run_s > 0 else None)
+    return figures
 
 
 def _logged_at(sim: SimulationDiagram, context, key: str, t: float) -> np.ndarray:

@@ -1,0 +1,323 @@
+"""ObstacleEstimator: each obstacle's state and predicted occupancy, learnt from measurements only.
+
+Per obstacle, a constant-velocity Kalman filter (white-noise acceleration) runs on the
+measurements in the order they were taken; its prediction is propagated from the newest
+sample time, so measurement latency is charged as lead time. A measurement history (the
+last `HISTORY_S` seconds) feeds a periodic model: every `REFIT_PERIOD_S` the history is
+resampled on a uniform grid and compared with itself shifted by each candidate period;
+the shortest shift whose mismatch is small against the motion's own spread is the period
+(the history is smoothed first, Savitzky-Golay over 0.35 s)
+(so a harmonic, a looping waypoint track, any repeating motion is learnt, and a motion
+that does not repeat gets none). A measurement that the periodic model did not foresee
+(farther from its prediction than its radius) discards the model until a refit over the
+new motion finds it again: a script that changes is not "foreseen".
+
+The speed and acceleration bounds of the constant-velocity radius are learnt too: 1.25 x
+the fastest filtered speed and 1.5 x the hardest mean acceleration (over 0.5 s) seen so
+far, never below a floor, and the acceleration at least v^2 / 0.7 m (what is fast can turn
+fast); a fast or jerky obstacle widens its own prediction, and an
+obstacle that starts moving is caught by the filter's velocity within a few samples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from rmini_drake.predictive.measurements import MeasurementSet
+from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction
+
+HISTORY_S = 40.0
+GRID_S = 0.05
+REFIT_PERIOD_S = 0.5
+MIN_PERIOD_S = 0.5
+MIN_COMPARE_S = 2.0
+# A shift is a period when its RMS mismatch is below this fraction of the motion's spread
+# (RMS distance from the window's mean) and above the noise floor.
+PERIOD_MATCH_FRACTION = 0.12
+REGION_S = 20.0  # the "where it has been" region covers this much recent history
+REGION_POINTS = 12  # ghosts per obstacle in the region planner's world
+PERIODIC_MISSES = 3  # this many consecutive unforeseen measurements discard the periodic model
+SAVITZKY_GOLAY_7 = np.array([-2.0, 3.0, 6.0, 7.0, 6.0, 3.0, -2.0]) / 21.0
+MIN_MOTION_SPREAD_M = 0.03
+# Learnt bounds come from differences of measured positions over these windows (long
+# enough that the sensor noise averages out: 5 mm noise gives ~3 cm/s and ~5 cm/s^2).
+SPEED_WINDOW_S = 0.25
+# An obstacle seen at speed v is assumed able to turn around within this distance: its
+# acceleration bound is at least v^2 / TURN_LENGTH_M (until it has shown its own, larger one).
+TURN_LENGTH_M = 0.7
+ACCEL_WINDOW_S = 1.0
+
+
+@dataclass(frozen=True)
+class EstimatorSpec:
+    noise_std_m: float = 0.0  # the sensor's per-axis noise (the cell knows its tracker)
+    accel_spectral_density: float = 0.5  # Kalman process noise, (m/s^2)^2 / Hz
+    # Floors of the learnt speed and acceleration bounds (the bounds are 1.25 x the fastest
+    # speed and 1.5 x the hardest acceleration seen so far, never less than these).
+    min_speed_bound_mps: float = 0.2
+    min_accel_bound_mps2: float = 0.2
+    confidence: float = 3.0  # sigma multiplier of the radii
+    max_speed_mps: float = 3.0  # no obstacle in the cell is faster: bounds a still-unknown velocity
+    periodic: bool = True  # learn a periodic model when the motion repeats
+
+
+@dataclass(frozen=True)
+class Track:
+    """One obstacle's filter state and history (never mutated: updates build a new Track)."""
+
+    seen: bool = False
+    t: float = 0.0  # sample time of the newest measurement used
+    x: np.ndarray = field(default_factory=lambda: np.zeros(6))  # [p, v]
+    P: np.ndarray = field(default_factory=lambda: np.eye(6))
+    history_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    history_z: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    fastest_mps: float = 0.0
+    hardest_mps2: float = 0.0  # largest mean acceleration seen (second difference over ACCEL_WINDOW_S)
+    periodic: PeriodicModel | None = None
+    periodic_misses: int = 0  # consecutive measurements outside the periodic model's bound
+    last_fit_s: float = -np.inf
+
+    def __deepcopy__(self, memo):
+        return self
+
+
+def farthest_points(points: np.ndarray, count: int) -> np.ndarray:
+    """`count` of the points, each the farthest from those chosen before (deterministic: starts
+    at the newest): a cover of the set whose gaps shrink as count grows."""
+    chosen = [len(points) - 1]
+    distance = np.linalg.norm(points - points[-1], axis=1)
+    while len(chosen) < min(count, len(points)):
+        k = int(np.argmax(distance))
+        if distance[k] < 1e-6:
+            break
+        chosen.append(k)
+        distance = np.minimum(distance, np.linalg.norm(points - points[k], axis=1))
+    return points[chosen]
+
+
+def _position_at(times, positions, t):
+    return np.array([np.interp(t, times, positions[:, k]) for k in range(3)])
+
+
+def _motion_bounds(times, positions, fastest, hardest):
+    """The fastest speed and hardest acceleration seen, from position differences over windows."""
+    t = times[-1]
+    if t - times[0] >= SPEED_WINDOW_S:
+        speed = np.linalg.norm(positions[-1] - _position_at(times, positions, t - SPEED_WINDOW_S)) / SPEED_WINDOW_S
+        fastest = max(fastest, float(speed))
+    if t - times[0] >= 2 * ACCEL_WINDOW_S:
+        a = (positions[-1] - 2 * _position_at(times, positions, t - ACCEL_WINDOW_S)
+             + _position_at(times, positions, t - 2 * ACCEL_WINDOW_S)) / ACCEL_WINDOW_S ** 2
+        hardest = max(hardest, float(np.linalg.norm(a)))
+    return fastest, hardest
+
+
+def _kalman_predict(x, P, dt, q):
+    F = np.eye(6)
+    F[:3, 3:] = dt * np.eye(3)
+    G = np.block([[dt ** 3 / 3 * np.eye(3), dt ** 2 / 2 * np.eye(3)],
+                  [dt ** 2 / 2 * np.eye(3), dt * np.eye(3)]])
+    return F @ x, F @ P @ F.T + q * G
+
+
+def _kalman_update(x, P, z, r):
+    H = np.hstack([np.eye(3), np.zeros((3, 3))])
+    S = H @ P @ H.T + r * np.eye(3)
+    K = P @ H.T @ np.linalg.inv(S)
+    x = x + K @ (z - H @ x)
+    P = (np.eye(6) - K @ H) @ P
+    return x, 0.5 * (P + P.T)
+
+
+def fit_period(times: np.ndarray, positions: np.ndarray, noise_std_m: float) -> PeriodicModel | None:
+    """The shortest shift under which the history repeats itself, or None when it does not."""
+    if len(times) < 4:
+        return None
+    grid = np.arange(times[-1], times[0] - 1e-9, -GRID_S)[::-1]
+    if len(grid) < int((MIN_PERIOD_S + MIN_COMPARE_S) / GRID_S):
+        return None
+    raw = np.stack([np.interp(grid, times, positions[:, k]) for k in range(3)], axis=1)
+    X = _smoothed(raw)
+    # What smoothing takes off the motion's sharp turns repeats every period, so comparing
+    # periods cannot see it: it is measured against the raw history (less the noise) instead.
+    smoothing_error = max(0.0, float(np.max(np.linalg.norm(X - raw, axis=1))) - 3.0 * np.sqrt(3.0) * noise_std_m)
+    n = len(grid)
+    floor = 3.0 * np.sqrt(2.0) * noise_std_m
+    best = None
+    for s in range(int(MIN_PERIOD_S / GRID_S), n):
+        m = max(int(MIN_COMPARE_S / GRID_S), s)  # compare over a whole period at least
+        if s + m > n:
+            break
+        window = X[n - m:]
+        spread = np.sqrt(np.mean(np.sum((window - window.mean(axis=0)) ** 2, axis=1)))
+        if spread < MIN_MOTION_SPREAD_M:
+            return None  # (nearly) still: the constant-velocity model says it all
+        diff = np.linalg.norm(window - X[n - m - s:n - s], axis=1)
+        rms = float(np.sqrt(np.mean(diff ** 2)))
+        if best is None and rms <= max(PERIOD_MATCH_FRACTION * spread, floor):
+            best = (s, rms, float(np.max(diff)))
+        elif best is not None:
+            if rms < best[1]:
+                best = (s, rms, float(np.max(diff)))
+            else:
+                break  # past the first local minimum: the fundamental period
+    if best is None:
+        return None
+    period = _refined_period(X, best[0], n)
+    # The worst mismatch of the last period against the one before, at the refined period.
+    m = max(int(MIN_COMPARE_S / GRID_S), best[0])
+    window_t = grid[n - m:]
+    shifted = np.stack([np.interp(window_t - period, grid, X[:, k]) for k in range(3)], axis=1)
+    rms = float(np.sqrt(np.mean(np.sum((X[n - m:] - shifted) ** 2, axis=1))))
+    # The difference of two periods carries two errors: one prediction's RMS is rms / sqrt(2).
+    return PeriodicModel(period_s=period, times=grid, positions=X, mismatch_m=rms / np.sqrt(2.0),
+                         smoothing_error_m=smoothing_error)
+
+
+def _smoothed(X: np.ndarray) -> np.ndarray:
+    """Savitzky-Golay (7 points, quadratic) smoothing: noise x 0.58 and, unlike a moving
+    average, no flattening of the motion's turns (a bias that comparing periods cannot see,
+    since every period carries it alike). The three samples at each end stay as they are."""
+    if len(X) < len(SAVITZKY_GOLAY_7):
+        return X
+    smooth = X.copy()
+    for k in range(3):
+        smooth[3:-3, k] = np.convolve(X[:, k], SAVITZKY_GOLAY_7[::-1], mode="valid")
+    return smooth
+
+
+def _rms_at(X, s, n):
+    m = max(int(MIN_COMPARE_S / GRID_S), s)
+    if s + m > n or s < 1:
+        return np.inf
+    return float(np.sqrt(np.mean(np.sum((X[n - m:] - X[n - m - s:n - s]) ** 2, axis=1))))
+
+
+def _refined_period(X, s, n) -> float:
+    """Sub-grid period: the vertex of a parabola through the mismatch at s - 1, s, s + 1."""
+    a, b, c = _rms_at(X, s - 1, n) ** 2, _rms_at(X, s, n) ** 2, _rms_at(X, s + 1, n) ** 2
+    denominator = a - 2 * b + c
+    if not np.isfinite(denominator) or denominator <= 0:
+        return s * GRID_S
+    return (s + float(np.clip(0.5 * (a - c) / denominator, -0.5, 0.5))) * GRID_S
+
+
+class TrackEstimator:
+    """The per-obstacle estimation steps (pure: each returns a new Track)."""
+
+    def __init__(self, spec: EstimatorSpec):
+        self.spec = spec
+        self._r = max(spec.noise_std_m, 1e-3) ** 2
+
+    def ingest(self, track: Track, sample_time_s: float, z: np.ndarray) -> Track:
+        z = np.asarray(z, dtype=float)
+        if not track.seen:
+            P = np.diag([self._r] * 3 + [4.0] * 3)
+            x = np.concatenate([z, np.zeros(3)])
+        else:
+            dt = max(sample_time_s - track.t, 0.0)
+            x, P = _kalman_predict(track.x, track.P, dt, self.spec.accel_spectral_density)
+            x, P = _kalman_update(x, P, z, self._r)
+        periodic, misses = track.periodic, 0
+        if periodic is not None:
+            centre, radius = self._periodic_bound(periodic, sample_time_s)
+            noise = self.spec.confidence * np.sqrt(3.0 * self._r)
+            misses = track.periodic_misses + 1 if np.linalg.norm(z - centre) > radius + noise else 0
+            if misses >= PERIODIC_MISSES:
+                periodic, misses = None, 0  # not foreseen: the motion changed
+        keep = track.history_t > sample_time_s - HISTORY_S
+        history_t = np.append(track.history_t[keep], sample_time_s)
+        history_z = np.vstack([track.history_z[keep], z])
+        fastest, hardest = _motion_bounds(history_t, history_z, track.fastest_mps, track.hardest_mps2)
+        track = replace(track, seen=True, t=sample_time_s, x=x, P=P, history_t=history_t, history_z=history_z,
+                        fastest_mps=fastest, hardest_mps2=hardest, periodic=periodic, periodic_misses=misses)
+        if self.spec.periodic and sample_time_s - track.last_fit_s >= REFIT_PERIOD_S:
+            model = fit_period(history_t, history_z, self.spec.noise_std_m)
+            track = replace(track, periodic=model if (model is not None or periodic is None) else None,
+                            last_fit_s=sample_time_s)
+        return track
+
+    def _region(self, track: Track) -> np.ndarray | None:
+        recent = track.history_z[track.history_t > track.t - REGION_S]
+        if len(recent) < 2:
+            return None
+        return farthest_points(recent, REGION_POINTS)
+
+    def _periodic_bound(self, model: PeriodicModel, t: float):
+        centres, periods = model.centres(np.array([t]))
+        return centres[0], model.radius(self.spec.confidence, periods[0])
+
+    def predict(self, index: int, track: Track) -> ObstaclePrediction:
+        spec = self.spec
+        if not track.seen:
+            return ScenePrediction.nothing_seen(index + 1).obstacles[index]
+        position_std = float(np.sqrt(np.max(np.diag(track.P)[:3])))
+        # The filter's own speed counts from the first samples on (the windowed one needs 0.25 s).
+        speed_bound = 1.25 * max(track.fastest_mps, float(np.linalg.norm(track.x[3:])), spec.min_speed_bound_mps / 1.25)
+        velocity_std = float(np.sqrt(np.max(np.diag(track.P)[3:])))
+        return ObstaclePrediction(
+            obstacle=index, present=True, made_at_s=track.t, position=track.x[:3].copy(),
+            velocity=track.x[3:].copy(), position_std_m=position_std, velocity_std_mps=velocity_std,
+            speed_bound_mps=speed_bound,
+            accel_bound_mps2=max(spec.min_accel_bound_mps2, 1.5 * track.hardest_mps2, speed_bound ** 2 / TURN_LENGTH_M),
+            base_radius_m=spec.confidence * position_std, confidence=spec.confidence,
+            max_speed_mps=spec.max_speed_mps, region=self._region(track),
+            periodic=track.periodic)
+
+
+@dataclass(frozen=True)
+class _Tracks:
+    tracks: tuple[Track, ...]
+
+    def __deepcopy__(self, memo):
+        return self
+
+
+class ObstacleEstimator(LeafSystem):
+    """Estimates and predicts every moving obstacle from the sensor's measurements alone.
+
+    .. pydrake_system::
+
+        name: obstacle_estimator
+        input_ports:
+        - measurements   (abstract MeasurementSet, from ObstacleSensor or the LCM tracker receiver)
+        output_ports:
+        - prediction     (abstract ScenePrediction: centre and uncertainty radius over time)
+
+    State: abstract, one Track per obstacle (Kalman filter, history, periodic model),
+    updated every `period_s` with the measurements that arrived since the last update.
+    """
+
+    def __init__(self, obstacle_count: int, spec: EstimatorSpec, *, period_s: float):
+        super().__init__()
+        self.set_name("obstacle_estimator")
+        self._estimator = TrackEstimator(spec)
+        self._count = obstacle_count
+        self._measurements = self.DeclareAbstractInputPort("measurements",
+                                                           AbstractValue.Make(MeasurementSet.empty(obstacle_count)))
+        tracks = _Tracks(tuple(Track() for _ in range(obstacle_count)))
+        self._state = self.DeclareAbstractState(AbstractValue.Make(tracks))
+        self.DeclareAbstractOutputPort("prediction",
+                                       lambda: AbstractValue.Make(ScenePrediction.nothing_seen(obstacle_count)),
+                                       self._calc_prediction, prerequisites_of_calc={self.xa_ticket()})
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period_s, 0.0, self._update)
+
+    def tracks(self, context) -> tuple[Track, ...]:
+        return context.get_abstract_state(self._state).get_value().tracks
+
+    def _update(self, context, state):
+        measurements = self._measurements.Eval(context)
+        tracks = list(self.tracks(context))
+        for k in range(self._count):
+            last = tracks[k].t if tracks[k].seen else -np.inf
+            for m in measurements.newer_than(k, last):
+                tracks[k] = self._estimator.ingest(tracks[k], m.sample_time_s, m.position)
+        state.get_mutable_abstract_state(self._state).set_value(_Tracks(tuple(tracks)))
+
+    def _calc_prediction(self, context, output):
+        output.set_value(ScenePrediction(tuple(self._estimator.predict(k, track)
+                                               for k, track in enumerate(self.tracks(context)))))

@@ -1,0 +1,559 @@
+"""PredictiveCyclePlanner: the cycle kept going among moving obstacles, re-checked at >= 50 Hz.
+
+The system's only knowledge of obstacles is the estimator's `prediction` port (wired from
+the ObstacleSensor's measurements): it never sees a scripted motion or a true pose.
+
+Every tick (`recheck_period_s`, 20 ms by default) it re-checks the committed command over
+the rest of the leg plus `hold_horizon_s` of parking at its end against the latest
+prediction (`spacetime`), with `react_margin_m`:
+
+* no predicted conflict: the leg runs; at its end (or after a wait) the next leg starts;
+* a predicted conflict: react, in this order of preference, each checked against the
+  prediction before it is committed:
+    1. replan: brake to a stop along the path, then a new leg from there to the same target
+       (start delayed if that helps);
+    2. stop: brake and stay, if staying there is predicted safe for `hold_horizon_s`;
+    3. retreat: brake, then go (at the arm's full limits) to the refuge pose whose
+       predicted clearance is largest;
+  and when nothing is predicted safe, the retreat with the largest predicted slack.
+
+A leg start (arm at rest) is a space-time search: candidate paths (the path planned
+against the static scene, cached; the path planned around the obstacles' predicted
+positions) each timed with Toppra, and start delays from 0 to `max_wait_s`; the earliest
+arrival whose whole motion, the wait before it and `hold_horizon_s` of parking after it keep
+`accept_margin_m` beyond the predicted occupancy is committed. Legs accept with a larger
+margin than the re-check reacts at, so a committed leg is not replaced at once.
+
+Latency is charged: a decision made at t takes effect at t + latency (the measured wall
+time of the tick, or the fixed latency); the old command runs until then, and the new
+command starts from the old command's state at that time (position and velocity
+continuous). A decision that took longer than it assumed is replaced by a plain brake.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
+from rmini_drake.predictive.prediction import ScenePrediction
+from rmini_drake.predictive.reactions import brake, straight_segments
+from rmini_drake.predictive.spacetime import SampledMotion, SpaceTimeChecker
+from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
+
+SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
+REGION_ATTEMPTS = 3  # routes around the sweep planned per (start, target, sweep); the quickest is kept
+
+
+@dataclass(frozen=True)
+class PredictiveSettings:
+    recheck_period_s: float = 0.02  # 50 Hz
+    hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
+    react_horizon_s: float = 1.0  # predicted conflicts closer than this in time are reacted to now
+    fallback_bucket_s: float = 0.25  # when nothing is safe, clear-until times this close count as equal
+    keep_cooldown_s: float = 0.1  # after "keep the current command", re-rank no sooner than this
+    urgent_s: float = 0.4  # a conflict closer than this skips replanning: brake, stop or retreat at once
+    max_wait_s: float = 3.0  # latest start delay a leg may choose
+    wait_step_s: float = 0.1
+    accept_margin_m: float = 0.03  # a new leg keeps this beyond the predicted occupancy
+    react_margin_m: float = 0.005  # the committed command is replaced below this
+    retry_delay_s: float = 0.1
+    refuge_count: int = 24
+    brake_acceleration_fraction: float = 0.9  # of the model's full acceleration limits
+
+
+@dataclass
+class ModeMetrics:
+    """Append-only record of the mode's work (what summary.json reports)."""
+
+    recheck_walls: list = field(default_factory=list)
+    replan_walls: list = field(default_factory=list)
+    events: list = field(default_factory=list)  # (t, kind, detail)
+    wall_total_s: float = 0.0
+    replans: int = 0
+    retreats: int = 0
+    stops: int = 0
+    unsafe_fallbacks: int = 0
+
+    def __deepcopy__(self, memo):
+        return self  # an append-only log shared across Drake's copies of the state
+
+
+@dataclass(frozen=True)
+class PredictiveState:
+    command: JointCommandTrajectory
+    leg_end_s: float
+    next_target: int
+    leg_active: bool
+    retry_at_s: float = 0.0
+    legs_completed: int = 0
+    legs_failed: int = 0
+    log: tuple = ()
+    stopped_since_s: float | None = None  # at rest and waiting since (None: moving or leg running)
+    origin_q: np.ndarray | None = None  # where the current leg started: the first refuge to go back to
+    time_stopped_s: float = 0.0
+
+    def __deepcopy__(self, memo):
+        return self
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    segments: list  # leg segments relative to the leg's start (t0 = 0)
+    duration_s: float
+    motion: SampledMotion  # leg samples relative to its start
+    path_length_rad: float
+    waypoints: int
+    reason: str
+
+
+def _time_or_none(path, t0, plant, velocity_limit, acceleration_limit, world):
+    """Toppra timing of a path, or None where Toppra finds none (a degenerate segment)."""
+    try:
+        return time_leg(np.asarray(path), t0, plant=plant, velocity_limit=velocity_limit,
+                        acceleration_limit=acceleration_limit, world=world)
+    except RuntimeError:
+        return None
+
+
+def _shift(segments, dt):
+    return [dataclasses.replace(s, t0=s.t0 + dt, t1=s.t1 + dt) for s in segments]
+
+
+def _truncate(command: JointCommandTrajectory, t: float) -> list:
+    """The command's segments up to time t (what already runs stays as it is)."""
+    kept = []
+    for s in command.segments:
+        if s.t0 >= t - 1e-12 and kept:
+            break
+        kept.append(dataclasses.replace(s, t1=min(s.t1, t)) if s.t1 > t else s)
+    return [s for s in kept if s.t1 >= t - 10.0] or [TimedSegment(t, t, None, command.value(t))]
+
+
+class PredictiveCyclePlanner(LeafSystem):
+    """The predictive mode's cycle-space planner and safety monitor/reactor.
+
+    .. pydrake_system::
+
+        name: predictive_cycle_planner
+        input_ports:
+        - position_measured  (6)
+        - obstacle_prediction  (abstract ScenePrediction, from ObstacleEstimator)
+        output_ports:
+        - command_trajectory  (abstract JointCommandTrajectory)
+        - cycle_status  ([legs_completed, legs_failed, legs_started, leg_active])
+        - mode_status  ([replans, retreats, stops, stopped (0/1)])
+
+    State: one abstract PredictiveState, updated every `settings.recheck_period_s`.
+    """
+
+    def __init__(self, *, leg_planner: LegPlanner, checker: SpaceTimeChecker, targets: list, q_initial,
+                 obstacle_count: int, full_velocity_limit, full_acceleration_limit, refuges: list,
+                 latency_model: str, fixed_latency_s: float, settings: PredictiveSettings = PredictiveSettings(),
+                 first_target: int = 1, region_planner=None, start_path=None):
+        super().__init__()
+        self.set_name("predictive_cycle_planner")
+        self._legs = leg_planner
+        self._checker = checker
+        self._targets = list(targets)
+        self._settings = settings
+        self._latency_model = latency_model
+        self._fixed_latency = fixed_latency_s
+        self._full_v = np.asarray(full_velocity_limit, dtype=float)
+        self._brake_a = settings.brake_acceleration_fraction * np.asarray(full_acceleration_limit, dtype=float)
+        self._refuges = [np.asarray(q, dtype=float) for q in refuges]
+        self._static_cache: dict = {}
+        self._region_planner = region_planner  # a MotionPlanner whose world holds REGION_POINTS ghosts per obstacle
+        self._region_cache: dict = {}
+        self._recheck_command = None  # the command whose samples _recheck_motion holds (a cache)
+        self._recheck_motion = None
+        self._recheck_cache: dict = {}
+        # After "nothing is better than the current command", conflicts are not re-ranked for
+        # keep_cooldown_s (a cache of a decision, not dynamics: it only saves compute).
+        self._quiet_until = -np.inf
+        self.metrics = ModeMetrics()
+        self._measured = self.DeclareVectorInputPort("position_measured", 6)
+        self._prediction = self.DeclareAbstractInputPort(
+            "obstacle_prediction", AbstractValue.Make(ScenePrediction.nothing_seen(obstacle_count)))
+        initial = PredictiveState(command=JointCommandTrajectory.hold(q_initial, 0.0), leg_end_s=0.0,
+                                  next_target=first_target % len(self._targets), leg_active=False,
+                                  stopped_since_s=0.0)
+        if start_path is not None:  # followed from t = 0 (out of the clearance margin); legs start at its end
+            segments = straight_segments(start_path, 0.0, leg_planner.velocity_limit, leg_planner.acceleration_limit)
+            initial = dataclasses.replace(initial, command=JointCommandTrajectory(segments),
+                                          retry_at_s=segments[-1].t1, stopped_since_s=segments[-1].t1)
+        self._state = self.DeclareAbstractState(AbstractValue.Make(initial))
+        self.DeclareAbstractOutputPort("command_trajectory",
+                                       lambda: AbstractValue.Make(JointCommandTrajectory.hold(q_initial, 0.0)),
+                                       self._calc_command, prerequisites_of_calc={self.xa_ticket()})
+        self.DeclareVectorOutputPort("cycle_status", 4, self._calc_status, prerequisites_of_calc={self.xa_ticket()})
+        self.DeclareVectorOutputPort("mode_status", 4, self._calc_mode_status, prerequisites_of_calc={self.xa_ticket()})
+        self.DeclarePeriodicUnrestrictedUpdateEvent(settings.recheck_period_s, 0.0, self._update)
+
+    # -- outputs -------------------------------------------------------------------------
+    def cycle_state(self, context) -> PredictiveState:
+        return context.get_abstract_state(self._state).get_value()
+
+    def _calc_command(self, context, output):
+        output.set_value(self.cycle_state(context).command)
+
+    def _calc_status(self, context, output):
+        s = self.cycle_state(context)
+        output.SetFromVector([s.legs_completed, s.legs_failed, len(s.log), 1.0 if s.leg_active else 0.0])
+
+    def _calc_mode_status(self, context, output):
+        s, m = self.cycle_state(context), self.metrics
+        output.SetFromVector([m.replans, m.retreats, m.stops, 0.0 if s.stopped_since_s is None else 1.0])
+
+    # -- the tick ------------------------------------------------------------------------
+    def _latency(self, wall: float) -> float:
+        return self._fixed_latency if self._latency_model == "fixed" else wall
+
+    def _guess(self, walls: list) -> float:
+        if self._latency_model == "fixed":
+            return self._fixed_latency
+        # A guess that proves short only costs a retry next tick, so the typical wall time
+        # (not the tail) is what every leg start pays.
+        recent = walls[-20:]
+        return max(0.02, 1.5 * float(np.median(recent))) if recent else 0.05
+
+    def _update(self, context, state):
+        began = time.perf_counter()
+        t = context.get_time()
+        s = self.cycle_state(context)
+        prediction = self._prediction.Eval(context)
+        settings = self._settings
+        conflict = self._recheck(t, s.command, prediction)
+        self.metrics.recheck_walls.append(time.perf_counter() - began)
+        new = None
+        if s.leg_active and t + 1e-9 >= s.leg_end_s:  # the leg ran to its end: the arm is at its target
+            s = dataclasses.replace(s, leg_active=False, legs_completed=s.legs_completed + 1,
+                                    next_target=(s.next_target + 1) % len(self._targets),
+                                    retry_at_s=t, stopped_since_s=t)
+            new = s
+        if conflict is not None and conflict.time_s - t <= settings.react_horizon_s and t >= self._quiet_until:
+            new = self._react(t, s, prediction, began, conflict) or new
+        elif not s.leg_active and t + 1e-9 >= s.retry_at_s:
+            # At rest (a conflict beyond the reaction horizon is only watched: it is re-checked
+            # next tick with fresher data): try to start the next leg.
+            new = self._start_leg(t, s, prediction, began)
+        self.metrics.wall_total_s += time.perf_counter() - began
+        if new is not None:
+            state.get_mutable_abstract_state(self._state).set_value(new)
+
+    def _recheck(self, t: float, command: JointCommandTrajectory, prediction):
+        """The committed command from t to its end, then `hold_horizon_s` parked, against the
+        prediction with react_margin. The command is sampled once when committed, so successive
+        ticks check the same joint samples and reuse their distances where the prediction
+        moved too little to matter (the Lipschitz bound in SpaceTimeChecker)."""
+        settings = self._settings
+        if self._recheck_command is not command:
+            self._recheck_command = command
+            self._recheck_motion = self._checker.sample(command, command.start_time, command.end_time)
+            self._recheck_cache = {}
+        motion = self._recheck_motion
+        first = int(np.searchsorted(motion.times, t + 1e-9))
+        times, qs, keys = [t], [command.value(t)], ["now"]
+        times += list(motion.times[first:])
+        qs += list(motion.qs[first:])
+        keys += list(range(first, len(motion.times)))
+        start = max(command.end_time, t)
+        parked = self._checker.hold(command.final_position, start, start + settings.hold_horizon_s)
+        times += list(parked.times[1:])
+        qs += [command.final_position] * (len(parked.times) - 1)
+        keys += [("parked", k) for k in range(1, len(parked.times))]
+        qs = np.array(qs)
+        steps = self._checker.arm_steps(qs)
+        self._recheck_cache.pop("now", None)
+        return self._checker.first_conflict(SampledMotion(np.array(times), qs, steps, command.value), prediction,
+                                            settings.react_margin_m, cache=self._recheck_cache, keys=keys)
+
+    # -- leg start -------------------------------------------------------------------------
+    def _timed(self, path, result, *, toppra: bool) -> _Candidate | None:
+        """The leg timed from t = 0: Toppra through a spline (cached legs), or straight
+        rest-to-rest segments (legs planned on the spot: exact and ~100x cheaper)."""
+        timing = _time_or_none(path, 0.0, self._legs.plant, self._legs.velocity_limit,
+                               self._legs.acceleration_limit, self._legs.planner.world) if toppra else None
+        if timing is not None:
+            segments, duration = timing.trajectory, timing.duration_s
+        else:  # also where Toppra finds no parameterisation
+            segments = straight_segments(path, 0.0, self._legs.velocity_limit, self._legs.acceleration_limit)
+            duration = segments[-1].t1
+        motion = self._checker.sample(JointCommandTrajectory(segments), 0.0, duration)
+        return _Candidate(segments, duration, motion, result.path_length_rad, result.waypoints, result.reason)
+
+    def _candidates(self, q_start, target_index: int, prediction: ScenePrediction, t_ready: float):
+        """The static-scene path (cached per start and target), then one around the predicted obstacles."""
+        target = self._targets[target_index]
+        key = (tuple(np.round(q_start, 4)), target_index)
+        if key not in self._static_cache:
+            result = self._legs.planner.plan(q_start, target, None)
+            self._static_cache[key] = self._timed(result.path, result, toppra=True) if result.solved else None
+        if self._static_cache[key] is not None:
+            yield self._static_cache[key]
+        centres, _ = prediction.at([t_ready])
+        if any(c is not None for c in centres[0]):
+            result = self._legs.planner.plan(q_start, target, centres[0])
+            candidate = self._timed(result.path, result, toppra=False) if result.solved else None
+            if candidate is not None:
+                yield candidate
+        if not self._found_direct:  # the route around the whole sweep only when nothing direct fits
+            region = self._region_candidate(q_start, target, prediction)
+            if region is not None:
+                yield region
+
+    def _region_candidate(self, q_start, target, prediction):
+        """A route around everywhere the obstacles have been lately (their whole sweep), cached
+        while the sweep stays the same: no timing needed where the obstacle never goes."""
+        if self._region_planner is None or not any(p.region is not None for p in prediction.obstacles):
+            return None
+        ghosts = []
+        for p in prediction.obstacles:
+            points = [] if p.region is None else list(p.region)
+            ghosts += points + [None] * (self._region_planner.ghosts_per_obstacle - len(points))
+        key = (tuple(np.round(q_start, 3)), str(target),
+               tuple(None if g is None else tuple(np.round(g / 0.05).astype(int)) for g in ghosts))
+        if key not in self._region_cache:
+            resolution, _ = self._legs.planner.resolve_goal(target, q_start)
+            best = None
+            for _ in range(REGION_ATTEMPTS if resolution.q is not None else 0):  # keep the quickest route
+                result = self._region_planner.plan(q_start, resolution.q, ghosts)
+                candidate = self._timed(result.path, result, toppra=True) if result.solved else None
+                if candidate is not None and (best is None or candidate.duration_s < best.duration_s):
+                    best = candidate
+            self._region_cache[key] = best
+            if len(self._region_cache) > 64:
+                self._region_cache.pop(next(iter(self._region_cache)))
+        return self._region_cache[key]
+
+    def _search(self, q_start, t_now: float, t_ready: float, target_index: int, prediction, prefix_motion=None):
+        """The earliest-arriving (candidate, delay) whose motion keeps accept_margin, or None."""
+        settings = self._settings
+        best = None
+        self.last_search_failure = None
+        full, prediction = prediction, prediction.capped(settings.react_horizon_s)
+        self._found_direct = False
+        for candidate in self._candidates(q_start, target_index, full, t_ready):
+            cache, order = {}, []
+            delay = 0.0
+            while delay <= settings.max_wait_s + 1e-9:
+                start = t_ready + delay
+                if best is not None and start + candidate.duration_s >= best[2]:
+                    break
+                wait = self._checker.hold(q_start, t_ready, start) if delay > 0 else None
+                parked = self._checker.hold(candidate.motion.qs[-1], start + candidate.duration_s,
+                                            start + candidate.duration_s + settings.hold_horizon_s)
+                leg = candidate.motion.shifted(start)
+                part = "leg"
+                conflict = self._checker.first_conflict(leg, prediction, settings.accept_margin_m, cache, order)
+                # Waiting and parking are at rest: they need the re-check's margin, not the leg's.
+                if conflict is None and wait is not None:
+                    part, conflict = "wait", self._checker.first_conflict(wait, prediction, settings.react_margin_m)
+                if conflict is None:
+                    part, conflict = "parking", self._checker.first_conflict(parked, prediction,
+                                                                             settings.react_margin_m)
+                if conflict is None and prefix_motion is not None:
+                    part, conflict = "brake", self._checker.first_conflict(prefix_motion, full,
+                                                                           settings.react_margin_m)
+                if conflict is not None and delay == 0.0:
+                    self.last_search_failure = (part, round(conflict.time_s - t_ready, 2),
+                                                round(conflict.slack_m, 3))
+                if conflict is None:
+                    best = (candidate, delay, start + candidate.duration_s)
+                    self._found_direct = True
+                    break
+                k = int(np.searchsorted(leg.times, conflict.time_s))
+                order = [k] + [i for i in order if i != k][:4]
+                delay += settings.wait_step_s
+        return best
+
+    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw):
+        segments = prefix + [TimedSegment(prefix[-1].t1, start, None, candidate.motion.qs[0])] \
+            + _shift(candidate.segments, start)
+        record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=True,
+                           duration_s=candidate.duration_s, path_length_rad=candidate.path_length_rad,
+                           waypoints=candidate.waypoints, **record_kw)
+        stopped = s.time_stopped_s + (start - s.stopped_since_s if s.stopped_since_s is not None else 0.0)
+        return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=True,
+                                   origin_q=candidate.motion.qs[0].copy(),
+                                   leg_end_s=start + candidate.duration_s, log=s.log + (record,),
+                                   stopped_since_s=None, time_stopped_s=stopped)
+
+    def _start_leg(self, t: float, s: PredictiveState, prediction, began: float) -> PredictiveState:
+        q_hold = s.command.final_position
+        guess = self._guess(self.metrics.replan_walls)
+        found = self._search(q_hold, t, t + guess, s.next_target, prediction)
+        wall = time.perf_counter() - began
+        self.metrics.replan_walls.append(wall)
+        latency = self._latency(wall)
+        centres, _ = prediction.at([t])
+        kw = dict(effective_at_s=t + latency, latency_s=latency, planning_wall_s=wall,
+                  snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))
+        if found is not None and latency <= guess + 1e-9:
+            candidate, delay, _ = found
+            prefix = [TimedSegment(t, t + guess, None, q_hold)]
+            return self._commit_leg(t, s, prefix, candidate, t + guess + delay, dict(kw, reason=candidate.reason))
+        if found is None:
+            record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=False,
+                               reason="no leg keeps clear of the predicted occupancy within max_wait_s", **kw)
+            self.metrics.events.append((t, "wait", f"no predicted-safe leg yet ({self.last_search_failure})"))
+            s = dataclasses.replace(s, log=s.log + (record,), legs_failed=s.legs_failed + 1)
+        return dataclasses.replace(s, retry_at_s=t + max(latency, self._settings.retry_delay_s))
+
+    # -- reactions -----------------------------------------------------------------------
+    def _react(self, t: float, s: PredictiveState, prediction, began: float, conflict) -> PredictiveState | None:
+        settings = self._settings
+        guess = self._guess(self.metrics.replan_walls)
+        t_eff = t + guess
+        old = s.command
+        stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
+        prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
+        prefix_motion = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
+        kind = None
+        hold = self._checker.hold(stop.stop_q, stop.stop_time_s, stop.stop_time_s + settings.hold_horizon_s)
+        prefix_clear = self._checker.first_conflict(prefix_motion, prediction, settings.react_margin_m) is None
+        # 1. replan from the stop to the same target (skipped when the conflict is imminent:
+        #    the cheap reactions come first then).
+        found = None
+        if conflict.time_s - t > settings.urgent_s:
+            found = self._search(stop.stop_q, t, stop.stop_time_s, s.next_target, prediction, prefix_motion)
+            kind = "replan" if found is not None else None
+        # 2. stop there, if staying is predicted safe.
+        if kind is None and prefix_clear \
+                and self._checker.first_conflict(hold, prediction, settings.react_margin_m) is None:
+            kind = "stop"
+        retreat = None
+        if kind is None and s.origin_q is not None and self._surprised(t, prediction, stop.stop_q):
+            # An obstacle whose motion is not known yet (nothing can be foreseen a reaction
+            # horizon ahead): no ranking of options means anything, so go back to where the
+            # arm was parked when this leg began, unless it is already heading there.
+            # Or on to the leg's target, when that is sooner (the leg is nearly done).
+            retreat = straight_segments([stop.stop_q, s.origin_q], stop.stop_time_s, self._full_v, self._brake_a)
+            heading_back = np.allclose(old.final_position, s.origin_q) and old.end_time >= t
+            finishing = s.leg_active and s.leg_end_s - t <= retreat[-1].t1 - t
+            if heading_back or finishing:
+                self._quiet_until = t + settings.keep_cooldown_s
+                self.metrics.replan_walls.append(time.perf_counter() - began)
+                return None
+            kind = "unsafe_retreat"
+        if kind is None:
+            retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q)
+            kind = "retreat" if safe else "unsafe_retreat"
+            if not safe:
+                # Nothing is predicted safe. Rank keeping the current command, stopping and the
+                # best retreat (the leg's origin first: the arm was parked there) by how long each
+                # stays clear of the prediction, in buckets of `fallback_bucket_s`; within a
+                # bucket the order of preference is retreat to the origin, stop, keep, other
+                # retreats: when the motion cannot be foreseen, go back to where the arm rested.
+                horizon_end = t + settings.react_horizon_s + settings.hold_horizon_s
+                keep_motion = self._checker.sample(old, t, horizon_end)
+                stop_motion = self._concat(prefix_motion, hold)
+                retreat_motion = self._concat(prefix_motion, self._checker.sample(
+                    JointCommandTrajectory(retreat), stop.stop_time_s, retreat[-1].t1 + settings.hold_horizon_s))
+                to_origin = s.origin_q is not None and np.allclose(retreat[-1].q_hold, s.origin_q)
+                bucket = settings.fallback_bucket_s
+
+                def rank(motion, preference):
+                    return (np.floor(min(self._clear_until(motion, prediction), 1e6) / bucket), preference)
+                keep_rank = rank(keep_motion, 1)
+                stop_rank = rank(stop_motion, 2)
+                retreat_rank = rank(retreat_motion, 3 if to_origin else 0)
+                if keep_rank >= max(stop_rank, retreat_rank):
+                    self._quiet_until = t + settings.keep_cooldown_s
+                    self.metrics.replan_walls.append(time.perf_counter() - began)
+                    self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "
+                                                f"stays clear as long as any (to {keep_rank[0] * bucket:.2f} s)"))
+                    return None
+                if stop_rank >= retreat_rank:
+                    kind = "unsafe_stop"
+                # Already doing it (heading for that refuge, or at rest): do not brake and restart.
+                at_rest = t >= old.end_time and not np.any(old.velocity(t))
+                if (kind == "unsafe_retreat" and np.allclose(old.final_position, retreat[-1].q_hold)) \
+                        or (kind == "unsafe_stop" and at_rest):
+                    self._quiet_until = t + settings.keep_cooldown_s
+                    self.metrics.replan_walls.append(time.perf_counter() - began)
+                    return None
+        wall = time.perf_counter() - began
+        self.metrics.replan_walls.append(wall)
+        latency = self._latency(wall)
+        if latency > guess + 1e-9:
+            # Took longer than assumed: the plan's start state is stale. Brake from where the
+            # arm will really be, and decide again from rest.
+            t_eff = t + latency
+            stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
+            prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
+            kind, found, retreat = "late_stop", None, None
+        self.metrics.events.append((t, kind, f"predicted conflict at t = {conflict.time_s:.2f} s with obstacle "
+                                    f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm)"))
+        centres, _ = prediction.at([t])
+        kw = dict(effective_at_s=t + latency, latency_s=latency, planning_wall_s=wall,
+                  snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))
+        if kind == "replan":
+            self.metrics.replans += 1
+            candidate, _, arrival = found
+            start = arrival - candidate.duration_s
+            return self._commit_leg(t, s, prefix, candidate, start, dict(kw, reason="replanned"))
+        stopped_since = stop.stop_time_s if s.stopped_since_s is None else s.stopped_since_s
+        if kind in ("retreat", "unsafe_retreat"):
+            self.metrics.retreats += 1
+            self.metrics.unsafe_fallbacks += kind == "unsafe_retreat"
+            segments = prefix + retreat
+            return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=False,
+                                       retry_at_s=segments[-1].t1, stopped_since_s=stopped_since)
+        self.metrics.stops += 1
+        self.metrics.unsafe_fallbacks += kind == "unsafe_stop"
+        return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
+                                   retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
+
+    def _surprised(self, t: float, prediction, q) -> bool:
+        """Some obstacle's predicted radius one reaction horizon ahead exceeds its distance
+        from the arm: its motion is not known well enough for any plan to be foreseen safe."""
+        centres, radii = prediction.at([t, t + self._settings.react_horizon_s])
+        if not len(radii[0]):
+            return False
+        now = self._checker.distances(q, centres[0])
+        return bool(np.any(np.isfinite(radii[1]) & (radii[1] > SURPRISE_RADIUS_M) & (now < radii[1])))
+
+    def _clear_until(self, motion: SampledMotion, prediction) -> float:
+        """When the motion first comes within react_margin of the predicted occupancy (inf: never)."""
+        conflict = self._checker.first_conflict(motion, prediction, self._settings.react_margin_m)
+        return np.inf if conflict is None else conflict.time_s
+
+    @staticmethod
+    def _concat(a: SampledMotion, b: SampledMotion) -> SampledMotion:
+        gap = np.zeros(1)
+        return SampledMotion(np.concatenate([a.times, b.times]), np.vstack([a.qs, b.qs]),
+                             np.concatenate([a.arm_step_m, gap, b.arm_step_m]))  # not refinable
+
+    def _retreat(self, stop, prefix_motion, prediction, origin_q=None):
+        """Segments to the refuge that stays predicted-clear longest; whether it is safe; until when it is clear."""
+        settings = self._settings
+        world = self._legs.planner.world
+        horizon = stop.stop_time_s + np.arange(0.0, 2.0 + settings.hold_horizon_s, 0.1)
+        scored = []
+        # Where the leg started comes first among equals: the arm was parked there safely.
+        for q in ([origin_q] if origin_q is not None else []) + self._refuges:
+            motion = self._checker.hold(q, horizon[0], horizon[-1])
+            scored.append((self._clear_until(motion, prediction), q))
+        scored.sort(key=lambda item: -item[0])  # stable: ties keep the origin first
+        prefix_until = self._clear_until(prefix_motion, prediction)
+        best = None
+        for _, q in scored[:4]:
+            if not world.edge_free(stop.stop_q, q):
+                continue
+            segments = straight_segments([stop.stop_q, q], stop.stop_time_s, self._full_v, self._brake_a)
+            motion = self._checker.sample(JointCommandTrajectory(segments), stop.stop_time_s,
+                                          segments[-1].t1 + settings.hold_horizon_s)
+            until = min(prefix_until, self._clear_until(motion, prediction))
+            if best is None or until > best[0]:
+                best = (until, segments)
+            if until == np.inf:
+                break
+        if best is None:
+            return [TimedSegment(stop.stop_time_s, stop.stop_time_s, None, stop.stop_q)], False, -np.inf
+        return best[1], best[0] == np.inf, best[0]

@@ -1,0 +1,135 @@
+"""Predicted occupancy of each moving obstacle: a centre and an uncertainty radius over time.
+
+The obstacle's shape (known from the scene) is placed at `centres(times)`; the prediction
+claims the true obstacle lies within `radii(times)` of that placement. Two models, each a
+bound under its own assumption, and at every time the tighter one is used:
+
+* constant velocity (Kalman filter): radius = k sigma(tau) + min(a tau^2 / 2, 2 v tau), with
+  a and v the assumed acceleration and speed bounds (the true path cannot leave the
+  constant-velocity line faster than that), tau the lead time;
+* periodic (learnt from the measurement history when the motion repeats): the (smoothed)
+  position one or more periods ago, with radius = confidence x the RMS error of replaying the
+  last period from the one before, growing with each period extrapolated.
+
+Both grow with the lead time, so far-future occupancy is wide and near-future occupancy
+tight.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+MAX_RADIUS_M = 5.0  # beyond this a prediction says nothing useful: treat it as everywhere
+
+
+@dataclass(frozen=True)
+class PeriodicModel:
+    period_s: float
+    times: np.ndarray  # uniform grid, oldest first
+    positions: np.ndarray  # (n, 3) on that grid
+    mismatch_m: float  # RMS error of replaying one period (from the last period against the one before)
+
+    smoothing_error_m: float = 0.0  # the most the history's smoothing moved a sample (beyond noise)
+
+    def radius(self, confidence: float, periods) -> np.ndarray:
+        """confidence x RMS error, growing by a quarter for each further period replayed, plus
+        what smoothing may have taken off a sharp turn."""
+        return confidence * self.mismatch_m * (1.0 + 0.25 * (np.asarray(periods) - 1)) + self.smoothing_error_m
+
+    def centres(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions one or more whole periods back in the history, and how many periods."""
+        end = self.times[-1]
+        periods = np.maximum(1, np.ceil((times - end) / self.period_s - 1e-9)).astype(int)
+        back = times - periods * self.period_s
+        back = np.clip(back, self.times[0], end)
+        centres = np.stack([np.interp(back, self.times, self.positions[:, k]) for k in range(3)], axis=1)
+        return centres, periods
+
+
+@dataclass(frozen=True)
+class ObstaclePrediction:
+    """One obstacle's predicted occupancy, made from measurements up to `made_at_s`."""
+
+    obstacle: int
+    present: bool  # measured at least once
+    made_at_s: float  # sample time of the newest measurement used
+    position: np.ndarray
+    velocity: np.ndarray
+    position_std_m: float
+    velocity_std_mps: float
+    speed_bound_mps: float
+    accel_bound_mps2: float
+    base_radius_m: float  # measurement and estimation uncertainty at zero lead time
+    confidence: float  # sigma multiplier
+    max_speed_mps: float = 3.0  # no obstacle in the cell moves faster (caps an unknown velocity's spread)
+    periodic: PeriodicModel | None = None
+    # Where it has been lately: representative positions (farthest-point samples of the
+    # recent history), for planning routes around its whole sweep. None: not enough history.
+    region: np.ndarray | None = None
+
+    def __deepcopy__(self, memo):
+        return self
+
+    lead_cap_s: float = np.inf  # radii stop growing at this lead time (see ScenePrediction.capped)
+
+    def centres_and_radii(self, times) -> tuple[np.ndarray, np.ndarray]:
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        if not self.present:
+            return np.zeros((len(times), 3)), np.full(len(times), -np.inf)
+        tau = np.minimum(np.maximum(times - self.made_at_s, 0.0), self.lead_cap_s)
+        centres = self.position + np.outer(np.maximum(times - self.made_at_s, 0.0), self.velocity)
+        drift = np.minimum(0.5 * np.minimum(self.accel_bound_mps2, 1e6) * tau ** 2, 2.0 * self.speed_bound_mps * tau)
+        # An unknown velocity is still bounded: no obstacle moves faster than max_speed_mps.
+        velocity_error = min(self.confidence * self.velocity_std_mps,
+                             self.max_speed_mps + float(np.linalg.norm(self.velocity)))
+        radii = self.base_radius_m + velocity_error * tau + drift
+        if self.periodic is not None:
+            p_centres, periods = self.periodic.centres(times)
+            periods = np.minimum(periods, np.maximum(1, np.ceil(self.lead_cap_s / self.periodic.period_s)))
+            p_radii = self.periodic.radius(self.confidence, periods)
+            better = p_radii < radii
+            centres = np.where(better[:, None], p_centres, centres)
+            radii = np.where(better, p_radii, radii)
+        return centres, np.minimum(radii, MAX_RADIUS_M)
+
+
+@dataclass(frozen=True)
+class ScenePrediction:
+    """Every moving obstacle's prediction, as the estimator's output port carries it."""
+
+    obstacles: tuple[ObstaclePrediction, ...]
+
+    def __deepcopy__(self, memo):
+        return self
+
+    @classmethod
+    def nothing_seen(cls, count: int) -> ScenePrediction:
+        z = np.zeros(3)
+        return cls(tuple(ObstaclePrediction(k, False, 0.0, z, z, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0)
+                         for k in range(count)))
+
+    def capped(self, lead_cap_s: float) -> ScenePrediction:
+        """The same centres, with radii that stop growing at `lead_cap_s`: what a leg is accepted
+        against beyond the reaction horizon, where the re-check will look again with fresher
+        measurements (and the full radii) before the arm gets there."""
+        return ScenePrediction(tuple(dataclasses.replace(p, lead_cap_s=lead_cap_s) for p in self.obstacles))
+
+    def reach_only(self) -> ScenePrediction:
+        """The worst case: each obstacle anywhere its speed bound lets it go from where it was
+        last seen (no velocity, no periodic model). Ranks fallbacks when nothing is safe."""
+        return ScenePrediction(tuple(dataclasses.replace(p, velocity=np.zeros(3), accel_bound_mps2=np.inf,
+                                                         periodic=None) for p in self.obstacles))
+
+    def at(self, times) -> tuple[list, np.ndarray]:
+        """Per time: one centre (or None: not seen yet) per obstacle, and radii (n_times, n_obstacles)."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        centres, radii = [], []
+        for p in self.obstacles:
+            c, r = p.centres_and_radii(times)
+            centres.append(c if p.present else None)
+            radii.append(r)
+        per_time = [[None if c is None else c[i] for c in centres] for i in range(len(times))]
+        return per_time, (np.stack(radii, axis=1) if radii else np.zeros((len(times), 0)))

@@ -1,0 +1,174 @@
+"""Space-time checks: does a timed joint trajectory keep clear of the predicted occupancy?
+
+A trajectory is sampled in time so that, between two samples, no point of the arm moves
+more than `MAX_SAMPLE_MOTION_M` (the model's displacement bound) and no more than
+`MAX_SAMPLE_DT_S` passes. At each sample the arm is placed at q(t) and every obstacle's
+shape at its predicted centre for t; Drake's signed-distance query gives the clearance d,
+and the sample passes when d >= r(t) + margin + allowance, with r the prediction's radius
+(the largest of the sample and its neighbours) and the allowance half of the arm's and the
+centre's motion to the neighbouring samples: what lies between samples is covered too.
+
+Distances are cached per sample: when only the obstacle moves (a leg tried with another
+start delay), d(q, c') >= d(q, c) - |c' - c| certifies many samples without a query.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rmini_drake.planning.world import PlanningWorld
+from rmini_drake.predictive.prediction import ScenePrediction
+from rmini_drake.systems.collision_monitor import ObstacleDistances
+
+MAX_SAMPLE_MOTION_M = 0.03
+MAX_SAMPLE_DT_S = 0.05
+DISTANCE_CUTOFF_M = 1.5
+# A sample that fails only by the between-samples allowance (a fast obstacle moves far in
+# one step) is checked again with samples this many times finer on both sides, up to twice.
+REFINE_FACTOR = 4
+MAX_REFINEMENTS = 2
+
+
+@dataclass
+class SampledMotion:
+    """A trajectory sampled for checking: times (absolute), joints, and arm motion to the next sample."""
+
+    times: np.ndarray
+    qs: np.ndarray
+    arm_step_m: np.ndarray  # bound on any arm point's motion from sample k to k + 1 (len n - 1)
+    evaluate: object = None  # q(t) at any time (for refining near misses), or None
+    shift: float = 0.0  # evaluate(t - shift) gives q(t)
+
+    def shifted(self, dt: float) -> SampledMotion:
+        return SampledMotion(self.times + dt, self.qs, self.arm_step_m, self.evaluate, self.shift + dt)
+
+    def q_at(self, t: float) -> np.ndarray:
+        return np.asarray(self.evaluate(t - self.shift), dtype=float)
+
+
+@dataclass(frozen=True)
+class Conflict:
+    time_s: float
+    obstacle: int
+    slack_m: float  # clearance minus what the prediction needs there (negative)
+
+
+class SpaceTimeChecker:
+    """Checks timed arm motions against a ScenePrediction with Drake distance queries."""
+
+    def __init__(self, world: PlanningWorld):
+        self._distances = ObstacleDistances(world, DISTANCE_CUTOFF_M)
+        self._bounds = np.asarray(world.displacement_bounds, dtype=float)
+        self.queries = 0
+
+    def sample(self, trajectory, t0: float, t1: float) -> SampledMotion:
+        """Samples `trajectory` (value(t), velocity(t)) over [t0, t1] at the checking resolution."""
+        times, t = [t0], t0
+        while t < t1 - 1e-9:
+            speed = float(self._bounds @ np.abs(trajectory.velocity(t)))
+            dt = MAX_SAMPLE_DT_S if speed < 1e-9 else min(MAX_SAMPLE_DT_S, MAX_SAMPLE_MOTION_M / speed)
+            t = min(t1, t + max(dt, 1e-3))
+            times.append(t)
+        return self._sampled(np.array(times), trajectory.value)
+
+    def _sampled(self, times: np.ndarray, evaluate, shift: float = 0.0) -> SampledMotion:
+        qs = np.array([evaluate(s - shift) for s in times])
+        return SampledMotion(times, qs, self.arm_steps(qs), evaluate, shift)
+
+    def distances(self, q, centres) -> np.ndarray:
+        """Arm-obstacle clearances with each obstacle at the given centre (None: absent)."""
+        self.queries += 1
+        return self._distances.distances(np.asarray(q, dtype=float), centres)
+
+    def arm_steps(self, qs: np.ndarray) -> np.ndarray:
+        """Bound on any arm point's motion between consecutive joint samples (m)."""
+        return np.atleast_1d(self._bounds @ np.abs(np.diff(qs, axis=0)).T) if len(qs) > 1 else np.zeros(0)
+
+    def hold(self, q, t0: float, t1: float) -> SampledMotion:
+        times = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / MAX_SAMPLE_DT_S)) + 1))
+        q = np.asarray(q, dtype=float)
+        return SampledMotion(times, np.tile(q, (len(times), 1)), np.zeros(len(times) - 1), lambda _t: q)
+
+    def requirements(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
+                     allowance: bool = True):
+        """Predicted centres per sample and the clearance each sample must show (n_samples, n_obstacles)."""
+        centres, radii = prediction.at(motion.times)
+        n, m = radii.shape
+        if m == 0:
+            return centres, radii
+        if not allowance:
+            return centres, radii + margin_m
+        step = np.zeros((n, m))
+        for j in range(m):
+            c = np.array([np.zeros(3) if row[j] is None else row[j] for row in centres])
+            step[:-1, j] = motion.arm_step_m + np.linalg.norm(np.diff(c, axis=0), axis=1)
+        allowance = 0.5 * np.maximum(step, np.vstack([np.zeros((1, m)), step[:-1]]))
+        later, earlier = np.vstack([radii[1:], radii[-1:]]), np.vstack([radii[:1], radii[:-1]])
+        neighbour = np.maximum(radii, np.maximum(later, earlier))
+        return centres, neighbour + margin_m + allowance
+
+    def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
+                       cache: dict | None = None, order: list[int] | None = None, depth: int = 0,
+                       keys=None) -> Conflict | None:
+        """The earliest-checked failing sample, or None when the whole motion keeps clear.
+
+        cache: {key: (centres, distances)} from an earlier check of the same joint samples
+        (other obstacle times or a newer prediction); keys: one per sample (default: the sample
+        index), naming the joint sample it holds; order: sample indices to try first (where a similar
+        motion failed), so a failing motion is usually rejected after one query.
+        """
+        centres, needed = self.requirements(motion, prediction, margin_m)
+        if needed.shape[1] == 0:
+            return None
+        bare = self.requirements(motion, prediction, margin_m, allowance=False)[1]
+        indices = list(range(len(motion.times)))
+        if order:
+            first = [k for k in order if 0 <= k < len(indices)]
+            indices = first + [k for k in indices if k not in set(first)]
+        for k in indices:
+            if not np.any(np.isfinite(needed[k]) & (needed[k] > -np.inf)):
+                continue
+            present = [c is not None for c in centres[k]]
+            key = k if keys is None else keys[k]
+            if cache is not None and key in cache:
+                ref_centres, ref_d = cache[key]
+                moved = np.array([0.0 if c is None or r is None else np.linalg.norm(c - r)
+                                  for c, r in zip(centres[k], ref_centres)])
+                if np.all((ref_d - moved >= needed[k]) | ~np.array(present)):
+                    continue
+            d = self._distances.distances(motion.qs[k], centres[k])
+            self.queries += 1
+            if cache is not None:
+                cache[key] = (centres[k], d)
+            slack = np.where(present, d - needed[k], np.inf)
+            j = int(np.argmin(slack))
+            if slack[j] < 0:
+                if np.all(np.where(present, d - bare[k], np.inf) >= 0) and motion.evaluate is not None \
+                        and depth < MAX_REFINEMENTS and self._refined_clear(motion, k, prediction, margin_m, depth):
+                    continue  # only the between-samples allowance failed, and finer samples pass
+                return Conflict(float(motion.times[k]), j, float(slack[j]))
+        return None
+
+    def _refined_clear(self, motion: SampledMotion, k: int, prediction, margin_m: float, depth: int) -> bool:
+        """Samples REFINE_FACTOR times finer on both sides of sample k keep clear (their own allowances)."""
+        lo, hi = motion.times[max(k - 1, 0)], motion.times[min(k + 1, len(motion.times) - 1)]
+        count = REFINE_FACTOR * (2 if 0 < k < len(motion.times) - 1 else 1) + 1
+        finer = self._sampled(np.linspace(lo, hi, count), motion.evaluate, motion.shift)
+        return self.first_conflict(finer, prediction, margin_m, depth=depth + 1) is None
+
+    def min_slack(self, motion: SampledMotion, prediction: ScenePrediction) -> float:
+        """The smallest clearance minus requirement over the motion (no early exit)."""
+        centres, needed = self.requirements(motion, prediction, 0.0)
+        if needed.shape[1] == 0:
+            return np.inf
+        worst = np.inf
+        for k in range(len(motion.times)):
+            present = np.array([c is not None for c in centres[k]])
+            if not present.any():
+                continue
+            d = self._distances.distances(motion.qs[k], centres[k])
+            self.queries += 1
+            worst = min(worst, float(np.min(np.where(present, d - needed[k], np.inf))))
+        return worst

@@ -1,0 +1,301 @@
+"""TrackEstimator, fit_period and the ObstacleEstimator system: what is learnt from measurements alone."""
+
+import numpy as np
+import pytest
+from pydrake.common.value import AbstractValue
+from pydrake.systems.analysis import Simulator
+
+from rmini_drake.predictive.estimator import EstimatorSpec, ObstacleEstimator, Track, TrackEstimator, fit_period
+from rmini_drake.predictive.measurements import MeasurementSet, ObstacleMeasurement
+from rmini_drake.predictive.prediction import ScenePrediction
+from rmini_drake.scene.obstacle_motion import HarmonicMotion, ObstacleSample, WaypointMotion
+
+RATE_HZ = 30.0
+NOISE_M = 0.005
+HARMONIC = HarmonicMotion([1.0, 0.0, 0.5], [1, 0, 0], 0.7, 0.6, 0.0, appear_time_s=0.0)
+LOOP = WaypointMotion([[0.55, 0.6, 0.75], [0.55, -0.6, 0.75], [0.55, 0.6, 0.75]], [0.0, 3.0, 6.0], True, 0.0)
+
+
+class ConstantVelocity:
+    def __init__(self, start, velocity, start_time_s=0.0):
+        self.start, self.velocity = np.asarray(start, dtype=float), np.asarray(velocity, dtype=float)
+        self.start_time = start_time_s
+
+    def sample(self, t):
+        return ObstacleSample(True, self.start + self.velocity * (t - self.start_time), self.velocity)
+
+
+def _times(t0, t1):
+    return np.arange(int(round(t0 * RATE_HZ)), int(round(t1 * RATE_HZ)) + 1) / RATE_HZ
+
+
+def _measure(motion, times, noise=NOISE_M, seed=0):
+    rng = np.random.default_rng(seed)
+    return np.array([motion.sample(t).position + (rng.normal(0.0, noise, 3) if noise > 0 else 0.0) for t in times])
+
+
+def _feed(estimator, motion, t0, t1, *, track=None, noise=NOISE_M, seed=0):
+    track = Track() if track is None else track
+    times = _times(t0, t1)
+    for t, z in zip(times, _measure(motion, times, noise, seed)):
+        track = estimator.ingest(track, t, z)
+    return track
+
+
+def _error_and_radius(prediction, motion, t):
+    centres, radii = prediction.centres_and_radii(t)
+    return float(np.linalg.norm(centres[0] - motion.sample(t).position)), float(radii[0])
+
+
+@pytest.fixture(scope="module")
+def estimator():
+    return TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+
+
+@pytest.fixture(scope="module")
+def harmonic_track(estimator):
+    return _feed(estimator, HARMONIC, 0.0, 20.0)
+
+
+@pytest.fixture(scope="module")
+def loop_track(estimator):
+    return _feed(estimator, LOOP, 0.0, 19.0)  # 1 s ahead lies mid-leg (see the corner test below)
+
+
+# fit_period (pure)
+
+def test_fit_period_finds_the_period_of_a_noisy_harmonic():
+    times = _times(0.0, 20.0)
+    model = fit_period(times, _measure(HARMONIC, times), NOISE_M)
+    assert model is not None
+    assert model.period_s == pytest.approx(1 / 0.6, rel=0.01)
+
+
+def test_fit_period_finds_the_fundamental_period_not_a_multiple():
+    times = _times(0.0, 20.0)
+    model = fit_period(times, _measure(HARMONIC, times), NOISE_M)
+    assert model.period_s < 1.5 / 0.6
+
+
+def test_fit_period_finds_the_period_of_a_looping_waypoint_track():
+    times = _times(0.0, 20.0)
+    model = fit_period(times, _measure(LOOP, times), NOISE_M)
+    assert model is not None
+    assert model.period_s == pytest.approx(6.0, rel=0.01)
+
+
+def test_fit_period_finds_none_for_constant_velocity():
+    times = _times(0.0, 20.0)
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.03, 0.0])
+    assert fit_period(times, _measure(motion, times), NOISE_M) is None
+
+
+def test_fit_period_finds_none_for_a_still_obstacle():
+    times = _times(0.0, 10.0)
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.0, 0.0, 0.0])
+    assert fit_period(times, _measure(motion, times), NOISE_M) is None
+
+
+def test_fit_period_needs_enough_history():
+    times = _times(0.0, 1.5)
+    assert fit_period(times, _measure(HARMONIC, times), NOISE_M) is None
+
+
+def test_fit_period_mismatch_is_of_the_order_of_the_noise():
+    times = _times(0.0, 20.0)
+    model = fit_period(times, _measure(HARMONIC, times), NOISE_M)
+    assert 0.0 < model.mismatch_m < 2 * np.sqrt(3) * NOISE_M
+
+
+# TrackEstimator: periodic motions
+
+def test_harmonic_motion_gets_a_periodic_model(estimator, harmonic_track):
+    prediction = estimator.predict(0, harmonic_track)
+    assert prediction.periodic is not None
+    assert prediction.periodic.period_s == pytest.approx(1 / 0.6, rel=0.01)
+
+
+def test_harmonic_prediction_one_second_ahead_is_within_its_radius(estimator, harmonic_track):
+    prediction = estimator.predict(0, harmonic_track)
+    error, radius = _error_and_radius(prediction, HARMONIC, harmonic_track.t + 1.0)
+    assert error <= radius
+    assert error < 0.03
+
+
+def test_harmonic_prediction_is_tighter_than_the_constant_velocity_one(estimator, harmonic_track):
+    # The obstacle moves at up to 2.6 m/s: a second ahead, only the periodic model is useful.
+    radius = _error_and_radius(estimator.predict(0, harmonic_track), HARMONIC, harmonic_track.t + 1.0)[1]
+    assert radius < 0.03
+
+
+def test_looping_waypoint_motion_gets_a_periodic_model(estimator, loop_track):
+    prediction = estimator.predict(0, loop_track)
+    assert prediction.periodic is not None
+    assert prediction.periodic.period_s == pytest.approx(6.0, rel=0.01)
+
+
+def test_looping_waypoint_prediction_one_second_ahead_is_within_its_radius(estimator, loop_track):
+    prediction = estimator.predict(0, loop_track)
+    error, radius = _error_and_radius(prediction, LOOP, loop_track.t + 1.0)
+    assert error <= radius
+    assert error < 0.03
+
+
+def test_noiseless_looping_waypoint_prediction_at_a_turn_is_within_its_radius():
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=0.0))
+    track = _feed(estimator, LOOP, 0.0, 17.5, noise=0.0)
+    prediction = estimator.predict(0, track)
+    assert prediction.periodic is not None
+    error, radius = _error_and_radius(prediction, LOOP, 18.0)  # the track turns at 18 s
+    assert error <= radius
+
+
+def test_periodic_model_can_be_switched_off():
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M, periodic=False))
+    track = _feed(estimator, HARMONIC, 0.0, 10.0)
+    assert estimator.predict(0, track).periodic is None
+
+
+# TrackEstimator: motions that do not repeat
+
+def test_constant_velocity_gets_no_periodic_model(estimator):
+    track = _feed(estimator, ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.03, 0.0]), 0.0, 10.0)
+    assert estimator.predict(0, track).periodic is None
+
+
+def test_noiseless_constant_velocity_prediction_is_exact():
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=0.0))
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.03, 0.0])
+    track = _feed(estimator, motion, 0.0, 5.0, noise=0.0)
+    error, _ = _error_and_radius(estimator.predict(0, track), motion, track.t + 1.0)
+    assert error < 1e-3
+
+
+def test_noiseless_constant_velocity_learns_the_velocity():
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=0.0))
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.03, 0.0])
+    track = _feed(estimator, motion, 0.0, 5.0, noise=0.0)
+    np.testing.assert_allclose(estimator.predict(0, track).velocity, [0.05, 0.03, 0.0], atol=1e-3)
+
+
+def test_noisy_constant_velocity_prediction_is_within_its_radius(estimator):
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.03, 0.0])
+    track = _feed(estimator, motion, 0.0, 10.0)
+    prediction = estimator.predict(0, track)
+    for lead in (0.0, 0.5, 1.0, 2.0):
+        error, radius = _error_and_radius(prediction, motion, track.t + lead)
+        assert error <= radius
+
+
+def test_radius_grows_with_lead_time(estimator):
+    track = _feed(estimator, ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.03, 0.0]), 0.0, 10.0)
+    _, radii = estimator.predict(0, track).centres_and_radii(track.t + np.array([0.0, 0.2, 0.5, 1.0, 2.0]))
+    assert np.all(np.diff(radii) > 0)
+
+
+def test_periodic_radius_does_not_shrink_with_lead_time(estimator, harmonic_track):
+    prediction = estimator.predict(0, harmonic_track)
+    _, radii = prediction.centres_and_radii(harmonic_track.t + np.linspace(0.0, 6.0, 61))
+    assert np.all(np.diff(radii) >= -1e-12)
+    assert radii[-1] > radii[0]
+
+
+def test_no_measurement_no_prediction(estimator):
+    prediction = estimator.predict(0, Track())
+    assert not prediction.present
+    assert prediction.centres_and_radii(1.0)[1][0] == -np.inf
+
+
+def test_prediction_starts_from_the_newest_sample_time(estimator, harmonic_track):
+    assert estimator.predict(0, harmonic_track).made_at_s == pytest.approx(20.0)
+
+
+def test_fast_motion_raises_the_learnt_speed_bound(estimator, harmonic_track):
+    slow = _feed(estimator, ConstantVelocity([0.5, -0.5, 0.5], [0.05, 0.0, 0.0]), 0.0, 3.0)
+    assert estimator.predict(0, slow).speed_bound_mps < 0.5  # 0.05 m/s plus what 5 mm noise looks like
+    assert estimator.predict(0, harmonic_track).speed_bound_mps > 0.7 * 2 * np.pi * 0.6
+
+
+# Only the sensor is knowledge
+
+def test_a_change_after_the_last_measurement_is_not_foreseen(estimator, harmonic_track):
+    # B equals A up to t0 = 20 s, then stops where it is; the prediction follows A.
+    t0 = harmonic_track.t
+    stopped = ConstantVelocity(HARMONIC.sample(t0).position, [0.0, 0.0, 0.0])
+    prediction = estimator.predict(0, harmonic_track)
+    centre = prediction.centres_and_radii(t0 + 1.0)[0][0]
+    assert np.linalg.norm(centre - HARMONIC.sample(t0 + 1.0).position) < 0.03
+    assert np.linalg.norm(centre - stopped.sample(t0 + 1.0).position) > 0.3  # B is 0.41 m from A there
+
+
+def test_periodic_model_is_discarded_after_the_motion_changes(estimator, harmonic_track):
+    t0 = harmonic_track.t
+    elsewhere = ConstantVelocity([1.0, 0.6, 0.5], [0.0, 0.0, 0.0])
+    track = _feed(estimator, elsewhere, t0 + 1 / RATE_HZ, t0 + 0.2, track=harmonic_track, seed=1)
+    assert estimator.predict(0, track).periodic is None
+
+
+def test_one_unforeseen_measurement_keeps_the_periodic_model(estimator, harmonic_track):
+    t = harmonic_track.t + 1 / RATE_HZ
+    track = estimator.ingest(harmonic_track, t, np.array([1.0, 0.6, 0.5]))
+    assert track.periodic is not None
+    assert track.periodic_misses == 1
+
+
+def test_after_a_change_the_prediction_follows_the_new_motion(estimator, harmonic_track):
+    t0 = harmonic_track.t
+    elsewhere = ConstantVelocity([1.0, 0.6, 0.5], [0.0, 0.0, 0.0])
+    track = _feed(estimator, elsewhere, t0 + 1 / RATE_HZ, t0 + 1.0, track=harmonic_track, seed=1)
+    error, radius = _error_and_radius(estimator.predict(0, track), elsewhere, track.t + 0.5)
+    assert error <= radius
+
+
+# ObstacleEstimator (the system)
+
+def _measurement_set(motion, times, noise=0.0):
+    positions = _measure(motion, times, noise)
+    return MeasurementSet((tuple(ObstacleMeasurement(0, t, t, z) for t, z in zip(times, positions)),))
+
+
+def _estimator_system(measurements, until_s, period_s=0.1):
+    dut = ObstacleEstimator(1, EstimatorSpec(noise_std_m=0.0), period_s=period_s)
+    context = dut.CreateDefaultContext()
+    dut.GetInputPort("measurements").FixValue(context, AbstractValue.Make(measurements))
+    Simulator(dut, context).AdvanceTo(until_s)
+    return dut, context
+
+
+def test_estimator_system_predicts_nothing_before_any_measurement():
+    dut, context = _estimator_system(MeasurementSet.empty(1), 0.35)
+    prediction = dut.GetOutputPort("prediction").Eval(context)
+    assert isinstance(prediction, ScenePrediction)
+    assert not prediction.obstacles[0].present
+
+
+def test_estimator_system_predicts_from_its_input_measurements():
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.1, 0.0, 0.0])
+    times = _times(0.0, 7 / RATE_HZ)
+    dut, context = _estimator_system(_measurement_set(motion, times), 0.35)
+    prediction = dut.GetOutputPort("prediction").Eval(context).obstacles[0]
+    assert prediction.present
+    assert prediction.made_at_s == pytest.approx(times[-1])
+    np.testing.assert_allclose(prediction.position, motion.sample(times[-1]).position, atol=2e-3)
+
+
+def test_estimator_system_ingests_each_measurement_once():
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.1, 0.0, 0.0])
+    times = _times(0.0, 7 / RATE_HZ)
+    dut, context = _estimator_system(_measurement_set(motion, times), 0.55)  # six updates, the same set
+    track = dut.tracks(context)[0]
+    assert len(track.history_t) == len(times)
+
+
+def test_estimator_system_matches_the_track_estimator():
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.1, 0.0, 0.0])
+    times = _times(0.0, 7 / RATE_HZ)
+    dut, context = _estimator_system(_measurement_set(motion, times, noise=NOISE_M), 0.15)
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=0.0))
+    track = Track()
+    for m in _measurement_set(motion, times, noise=NOISE_M).per_obstacle[0]:
+        track = estimator.ingest(track, m.sample_time_s, m.position)
+    np.testing.assert_allclose(dut.GetOutputPort("prediction").Eval(context).obstacles[0].position, track.x[:3])

@@ -1,0 +1,219 @@
+"""SpaceTimeChecker: timed arm motions against predicted obstacle occupancy (Drake distance queries)."""
+
+import numpy as np
+import pytest
+
+from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
+from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
+from rmini_drake.predictive.reactions import straight_segments
+from rmini_drake.predictive.spacetime import MAX_SAMPLE_DT_S, SpaceTimeChecker
+from rmini_drake.scene import ShapeSpec
+from rmini_drake.systems.collision_monitor import ObstacleDistances
+
+HOME = np.array([0, np.pi / 2, np.pi, 0, np.pi, 0])  # wrist at about (0.39, 0, 0.49)
+TURNED = HOME + np.array([np.pi / 2, 0, 0, 0, 0, 0])  # wrist at about (0, 0.39, 0.49)
+MARGIN_M = 0.01
+
+
+@pytest.fixture(scope="module")
+def world():
+    cylinder = PlacedObstacle("cyl", ShapeSpec("cylinder", [0.1, 1.0]))
+    return PlanningWorld([], [cylinder], settings=CollisionSettings(margin=1e-3, parallelism=False))
+
+
+@pytest.fixture
+def dut(world):
+    return SpaceTimeChecker(world)
+
+
+def _prediction(position, velocity=(0.0, 0.0, 0.0), *, made_at_s=0.0, base_radius_m=0.005):
+    """A constant-velocity prediction whose radius is the base radius alone (no drift, no spread)."""
+    return ScenePrediction((ObstaclePrediction(
+        obstacle=0, present=True, made_at_s=made_at_s, position=np.asarray(position, dtype=float),
+        velocity=np.asarray(velocity, dtype=float), position_std_m=0.0, velocity_std_mps=0.0,
+        speed_bound_mps=0.0, accel_bound_mps2=0.0, base_radius_m=base_radius_m, confidence=3.0),))
+
+
+def _snapshot(prediction):
+    """The obstacle frozen where it is now: what a check against the current scene sees."""
+    p = prediction.obstacles[0]
+    return _prediction(p.position, base_radius_m=p.base_radius_m)
+
+
+# Approaching along -x: far now (1.5 m), at x = 0.3 after 2 s, where the arm holds HOME.
+APPROACHING = _prediction([1.5, 0.0, 0.5], [-0.6, 0.0, 0.0])
+# Approaching along -y: at y = 0.57 when the arm arrives at TURNED.
+CROSSING = _prediction([0.0, 1.5, 0.5], [0.0, -0.45, 0.0])
+FAR_SLOW = _prediction([1.5, 0.0, 0.5], [-0.05, 0.0, 0.0])
+
+
+def _turn_motion(dut):
+    trajectory = JointCommandTrajectory(straight_segments([HOME, TURNED], 0.0, np.full(6, 1.0), np.full(6, 2.0)))
+    return dut.sample(trajectory, 0.0, trajectory.end_time), trajectory
+
+
+def test_hold_catches_a_predicted_conflict_later_in_the_hold(dut):
+    conflict = dut.first_conflict(dut.hold(HOME, 0.0, 2.0), APPROACHING, MARGIN_M)
+    assert conflict is not None
+    assert conflict.obstacle == 0
+    assert conflict.slack_m < 0
+
+
+def test_hold_conflict_is_when_the_obstacle_arrives_not_now(dut):
+    conflict = dut.first_conflict(dut.hold(HOME, 0.0, 2.0), APPROACHING, MARGIN_M)
+    # Now the cylinder's surface is ~0.9 m from the arm; at 0.6 m/s it needs well over a second.
+    assert 1.0 < conflict.time_s <= 2.0
+
+
+def test_snapshot_of_the_approaching_obstacle_sees_no_conflict_in_the_hold(dut):
+    assert dut.first_conflict(dut.hold(HOME, 0.0, 2.0), _snapshot(APPROACHING), MARGIN_M) is None
+
+
+def test_shorter_hold_ends_before_the_obstacle_arrives(dut):
+    assert dut.first_conflict(dut.hold(HOME, 0.0, 0.5), APPROACHING, MARGIN_M) is None
+
+
+def test_arm_motion_into_a_predicted_obstacle_conflicts(dut):
+    motion, trajectory = _turn_motion(dut)
+    conflict = dut.first_conflict(motion, CROSSING, MARGIN_M)
+    assert conflict is not None
+    assert conflict.time_s > 0.5 * trajectory.end_time  # the arm gets there late in the motion
+
+
+def test_snapshot_of_the_crossing_obstacle_sees_the_arm_motion_clear(dut):
+    motion, _ = _turn_motion(dut)
+    assert dut.first_conflict(motion, _snapshot(CROSSING), MARGIN_M) is None
+
+
+def test_far_slow_obstacle_gives_no_conflict(dut):
+    assert dut.first_conflict(dut.hold(HOME, 0.0, 2.0), FAR_SLOW, MARGIN_M) is None
+
+
+def test_far_slow_obstacle_gives_no_conflict_with_the_arm_moving(dut):
+    motion, _ = _turn_motion(dut)
+    assert dut.first_conflict(motion, FAR_SLOW, MARGIN_M) is None
+
+
+def test_prediction_radius_is_respected(dut):
+    # The cylinder at x = 0.9 is ~0.34 m from the arm at HOME.
+    hold = dut.hold(HOME, 0.0, 0.2)
+    assert dut.first_conflict(hold, _prediction([0.9, 0.0, 0.5], base_radius_m=0.2), MARGIN_M) is None
+    assert dut.first_conflict(hold, _prediction([0.9, 0.0, 0.5], base_radius_m=0.4), MARGIN_M) is not None
+
+
+def test_margin_is_respected(dut):
+    hold = dut.hold(HOME, 0.0, 0.2)
+    prediction = _prediction([0.9, 0.0, 0.5], base_radius_m=0.2)
+    assert dut.first_conflict(hold, prediction, 0.05) is None
+    assert dut.first_conflict(hold, prediction, 0.25) is not None
+
+
+def test_obstacle_not_yet_seen_gives_no_conflict(dut):
+    assert dut.first_conflict(dut.hold(HOME, 0.0, 1.0), ScenePrediction.nothing_seen(1), MARGIN_M) is None
+
+
+def test_prediction_made_later_starts_moving_later(dut):
+    # The same approach predicted from t = 1.5 s: at t = 2 s the cylinder is still at x = 1.2.
+    late = _prediction([1.5, 0.0, 0.5], [-0.6, 0.0, 0.0], made_at_s=1.5)
+    assert dut.first_conflict(dut.hold(HOME, 0.0, 2.0), late, MARGIN_M) is None
+
+
+def test_hold_samples_cover_the_interval_finely(dut):
+    hold = dut.hold(HOME, 1.0, 3.0)
+    assert hold.times[0] == 1.0
+    assert hold.times[-1] == 3.0
+    assert np.max(np.diff(hold.times)) <= MAX_SAMPLE_DT_S + 1e-12
+
+
+def test_sampled_motion_follows_the_trajectory(dut):
+    motion, trajectory = _turn_motion(dut)
+    assert motion.times[-1] == pytest.approx(trajectory.end_time)
+    np.testing.assert_allclose(motion.qs[0], HOME)
+    np.testing.assert_allclose(motion.qs[-1], TURNED, atol=1e-9)
+    assert np.max(np.diff(motion.times)) <= MAX_SAMPLE_DT_S + 1e-12
+
+
+def test_sampled_motion_steps_bound_the_arm_motion(dut):
+    motion, _ = _turn_motion(dut)
+    assert len(motion.arm_step_m) == len(motion.times) - 1
+    assert np.all(motion.arm_step_m > 0)
+    assert np.max(motion.arm_step_m) < 0.05
+
+
+def test_cache_gives_the_same_clear_answer_with_fewer_queries(dut):
+    motion, _ = _turn_motion(dut)
+    cache = {}
+    assert dut.first_conflict(motion, FAR_SLOW, MARGIN_M, cache=cache) is None
+    later = motion.shifted(0.3)
+    before = dut.queries
+    assert dut.first_conflict(later, FAR_SLOW, MARGIN_M) is None
+    uncached = dut.queries - before
+    before = dut.queries
+    assert dut.first_conflict(later, FAR_SLOW, MARGIN_M, cache=cache) is None
+    assert dut.queries - before < uncached
+
+
+def test_cache_does_not_hide_a_conflict(dut):
+    motion, _ = _turn_motion(dut)
+    cache = {}
+    assert dut.first_conflict(motion, _snapshot(CROSSING), MARGIN_M, cache=cache) is None
+    uncached = dut.first_conflict(motion, CROSSING, MARGIN_M)
+    cached = dut.first_conflict(motion, CROSSING, MARGIN_M, cache=cache)
+    assert cached == uncached
+
+
+def test_cache_and_shift_give_the_same_conflict_as_a_fresh_check(dut):
+    hold = dut.hold(HOME, 0.0, 2.0)
+    cache = {}
+    dut.first_conflict(hold, FAR_SLOW, MARGIN_M, cache=cache)
+    later = hold.shifted(0.5)  # the hold started 0.5 s later: 0.5 s more of the approach
+    assert dut.first_conflict(later, APPROACHING, MARGIN_M, cache=cache) == \
+        dut.first_conflict(later, APPROACHING, MARGIN_M)
+
+
+def test_order_tries_the_given_samples_first(dut):
+    hold = dut.hold(HOME, 0.0, 2.0)
+    last = len(hold.times) - 1
+    conflict = dut.first_conflict(hold, APPROACHING, MARGIN_M, order=[last])
+    assert conflict.time_s == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize("prediction", [APPROACHING, FAR_SLOW, _snapshot(APPROACHING)],
+                         ids=["approaching", "far_slow", "snapshot"])
+def test_min_slack_is_negative_iff_there_is_a_conflict_with_zero_margin(dut, prediction):
+    hold = dut.hold(HOME, 0.0, 2.0)
+    assert (dut.min_slack(hold, prediction) < 0) == (dut.first_conflict(hold, prediction, 0.0) is not None)
+
+
+def test_min_slack_of_the_approach_is_negative(dut):
+    assert dut.min_slack(dut.hold(HOME, 0.0, 2.0), APPROACHING) < 0
+
+
+def test_min_slack_of_a_still_obstacle_is_its_clearance_minus_radius(dut, world):
+    # No motion: no allowance; the slack is the distance minus the base radius.
+    prediction = _prediction([0.9, 0.0, 0.5], base_radius_m=0.1)
+    hold = dut.hold(HOME, 0.0, 0.2)
+    distance = ObstacleDistances(world, 1.5).distances(HOME, [np.array([0.9, 0.0, 0.5])])[0]
+    assert dut.min_slack(hold, prediction) == pytest.approx(distance - 0.1)
+
+
+def test_min_slack_without_obstacles_seen_is_infinite(dut):
+    assert dut.min_slack(dut.hold(HOME, 0.0, 1.0), ScenePrediction.nothing_seen(1)) == np.inf
+
+
+# Crossing in front of the arm at 6 m/s along +y: at y = -0.15 at t = 0.45 s and y = +0.15 at 0.5 s,
+# two consecutive samples of a 1 s hold, and through the arm in between.
+DARTING = _prediction([0.35, -0.15 - 6.0 * 0.45, 0.5], [0.0, 6.0, 0.0], base_radius_m=0.0)
+
+
+def test_darting_obstacle_is_clear_of_the_arm_at_the_samples(world):
+    distances = ObstacleDistances(world, 1.5)
+    for y in (-0.15, 0.15):
+        assert distances.distances(HOME, [np.array([0.35, y, 0.5])])[0] > 0.01
+
+
+def test_conflict_between_samples_is_caught(dut):
+    conflict = dut.first_conflict(dut.hold(HOME, 0.0, 1.0), DARTING, 0.0)
+    assert conflict is not None
+    assert 0.4 < conflict.time_s < 0.55
