@@ -1,0 +1,126 @@
+"""PredictiveCyclePlanner on its own (dut), with real planning on the seed scene and a prediction set by hand."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from helpers import REPO
+from rmini_drake.modes.paper import cycle_targets
+from rmini_drake.modes.predictive import make_predictive_leg_planner, predictive_settings
+from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
+from rmini_drake.predictive.planner import PredictiveCyclePlanner
+from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
+from rmini_drake.predictive.reactions import refuge_candidates
+from rmini_drake.predictive.spacetime import SpaceTimeChecker
+from rmini_drake.scenario.loader import build_planning_problem, load_scenario
+
+SCENARIO = REPO / "scenarios" / "seed_dynamic_50.yaml"
+
+
+@pytest.fixture(scope="module")
+def setting():
+    scenario = load_scenario(SCENARIO, overrides={"planning.mode": "predictive"})
+    problem = build_planning_problem(scenario, parallelism=False)
+    return scenario, problem
+
+
+def _dut(setting):
+    scenario, problem = setting
+    description = problem.ik.kinematics.description
+    refuges = refuge_candidates(problem.world, description.lower_limits, description.upper_limits,
+                                [problem.start_q, problem.goal_q], count=4, seed=0)
+    return PredictiveCyclePlanner(
+        leg_planner=make_predictive_leg_planner(scenario, problem), checker=SpaceTimeChecker(problem.world),
+        targets=cycle_targets(scenario), q_initial=problem.start_q, obstacle_count=1,
+        full_velocity_limit=description.velocity_limits, full_acceleration_limit=description.acceleration_limits,
+        refuges=refuges, latency_model="fixed", fixed_latency_s=0.05, settings=predictive_settings(scenario.spec))
+
+
+def _still(position, made_at=0.0):
+    """A prediction of an obstacle standing still at `position`, known to within a centimetre."""
+    z = np.zeros(3)
+    return ScenePrediction((ObstaclePrediction(0, True, made_at, np.asarray(position, float), z, 0.003, 0.01,
+                                               0.2, 0.2, 0.01, 3.0),))
+
+
+def _moving(position, velocity, made_at):
+    return ScenePrediction((ObstaclePrediction(0, True, made_at, np.asarray(position, float),
+                                               np.asarray(velocity, float), 0.003, 0.01, 1.0, 0.5, 0.01, 3.0),))
+
+
+def _run(dut, prediction, until_s, context=None, simulator=None):
+    if simulator is None:
+        context = dut.CreateDefaultContext()
+        dut.GetInputPort("position_measured").FixValue(context, np.zeros(6))
+        simulator = Simulator(dut, context)
+    dut.GetInputPort("obstacle_prediction").FixValue(simulator.get_mutable_context(), prediction)
+    simulator.AdvanceTo(until_s)
+    return simulator
+
+
+def _samples(command: JointCommandTrajectory, t0, t1, dt=0.002):
+    times = np.arange(t0, t1, dt)
+    q = np.array([command.value(t) for t in times])
+    return times, q
+
+
+def test_ports_are_named(setting):
+    dut = _dut(setting)
+    assert [dut.get_input_port(i).get_name() for i in range(dut.num_input_ports())] == \
+        ["position_measured", "obstacle_prediction"]
+    assert [dut.get_output_port(i).get_name() for i in range(dut.num_output_ports())] == \
+        ["command_trajectory", "cycle_status", "mode_status"]
+
+
+def test_with_nothing_seen_the_cycle_runs(setting):
+    dut = _dut(setting)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 6.0)
+    assert dut.cycle_state(simulator.get_context()).legs_completed >= 1
+
+
+def test_a_leg_keeps_clear_of_an_obstacle_predicted_to_stand_on_the_direct_path(setting):
+    dut = _dut(setting)
+    blocker = _still([0.45, 0.0, 0.5])  # the cylinder parked where the direct crossing goes
+    simulator = _run(dut, blocker, 0.5)
+    state = dut.cycle_state(simulator.get_context())
+    checker = dut._checker
+    command = state.command
+    motion = checker.sample(command, 0.0, command.end_time + 0.5)
+    assert checker.first_conflict(motion, blocker, 0.0) is None
+
+
+def test_a_predicted_conflict_mid_leg_is_reacted_to_without_a_jump_and_within_the_limits(setting):
+    scenario, problem = setting
+    dut = _dut(setting)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
+    before = dut.cycle_state(simulator.get_context()).command
+    assert before.end_time > 1.2, "the first leg should be running"
+    # Now an obstacle is seen heading for the middle of the crossing.
+    _run(dut, _moving([1.2, 0.0, 0.5], [-1.0, 0.0, 0.0], made_at=1.0), 1.1, simulator=simulator)
+    after = dut.cycle_state(simulator.get_context()).command
+    assert after is not before
+    times, q = _samples(after, 0.9, after.end_time)
+    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
+    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
+    description = problem.ik.kinematics.description
+    assert np.max(np.abs(np.diff(q, axis=0))) < description.velocity_limits.max() * 0.002 * 1.01  # no jump
+    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
+    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+
+
+def test_the_reaction_keeps_the_committed_past(setting):
+    dut = _dut(setting)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
+    before = dut.cycle_state(simulator.get_context()).command
+    _run(dut, _moving([1.2, 0.0, 0.5], [-1.0, 0.0, 0.0], made_at=1.0), 1.1, simulator=simulator)
+    after = dut.cycle_state(simulator.get_context()).command
+    for t in (0.5, 0.9, 1.0):
+        np.testing.assert_allclose(after.value(t), before.value(t), atol=1e-9)
+
+
+def test_mode_status_counts_reactions(setting):
+    dut = _dut(setting)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
+    _run(dut, _moving([1.2, 0.0, 0.5], [-1.0, 0.0, 0.0], made_at=1.0), 1.1, simulator=simulator)
+    replans, retreats, stops, _ = dut.GetOutputPort("mode_status").Eval(simulator.get_context())
+    assert replans + retreats + stops >= 1
