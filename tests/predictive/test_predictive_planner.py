@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from helpers import REPO
 from pydrake.systems.analysis import Simulator
 
-from helpers import REPO
 from rmini_drake.modes.paper import cycle_targets
 from rmini_drake.modes.predictive import make_predictive_leg_planner, predictive_settings
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
