@@ -38,6 +38,7 @@ def run(args) -> int:
     output = args.output or Path("results") / (spec.name or args.experiment.stem)
     check_output_is_free(output)
     run_experiment(spec, scenarios, output, scheduler=args.scheduler)
-    print((output / "table5.md").read_text())
-    print(f"wrote {output}/table5.md, table5.csv, experiment.json, report.md, results.csv and trials/")
+    print((output / "table.md").read_text())
+    print(f"wrote {output}/table.md, table.png, table5.md, table5.csv, experiment.json, report.md, results.csv "
+          "and trials/")
     return 0

@@ -175,6 +175,8 @@ class Scenario:
 class ExperimentRow:
     label: str = ""
     scenario: str = ""  # path, relative to the experiment file
+    set: list[str] = field(default_factory=list)  # KEY=VALUE overrides, as `rmini run --set` takes them
+    baseline: str = ""  # label of the row whose legs/min this row is compared with (e.g. obstacle-free)
 
 
 @dataclass

@@ -26,6 +26,7 @@ from rmini_drake.atomic_files import atomic_write_text
 from rmini_drake.errors import RminiUserError, located
 from rmini_drake.paper import TABLE5_COLLIDED, TABLE5_MEAN_TIME_TO_COLLISION_S, TABLE5_ROWS, TABLE5_RUNS
 from rmini_drake.scenario.loader import load_scenario
+from rmini_drake.scenario.overlay import parse_assignments
 from rmini_drake.scenario.schema import ExperimentSpec
 from rmini_drake.scenario.typed_yaml import load_typed_yaml
 from rmini_drake.sweep.trials import Trial, iteration_phase, make_trial
@@ -43,11 +44,18 @@ def load_experiment(path: Path) -> tuple[ExperimentSpec, list[Path]]:
     if spec.duration_s < 0:
         raise located(source, "duration_s", f"must not be negative, got {spec.duration_s}")
     scenarios = []
+    labels = [row.label for row in spec.rows]
     for i, row in enumerate(spec.rows):
         scenario = (path.parent / row.scenario).resolve()
-        load_scenario(scenario)  # validate every scenario before starting anything
         if not row.label:
             raise located(source, f"rows[{i}].label", "every row needs a label")
+        try:
+            overrides = parse_assignments(row.set)
+        except RminiUserError as error:
+            raise located(source, f"rows[{i}].set", str(error)) from None
+        load_scenario(scenario, overrides=overrides)  # validate every row before starting anything
+        if row.baseline and row.baseline not in labels:
+            raise located(source, f"rows[{i}].baseline", f"no row is labelled {row.baseline!r}")
         scenarios.append(scenario)
     return spec, scenarios
 
@@ -59,7 +67,7 @@ def experiment_trials(spec: ExperimentSpec, scenarios: list[Path]) -> list[list[
 
     rows = []
     for row, scenario in zip(spec.rows, scenarios):
-        base = {"output.replay": spec.replay}
+        base = {"output.replay": spec.replay, **parse_assignments(row.set)}
         if spec.duration_s > 0:
             base["duration_s"] = spec.duration_s
         loaded = load_with_overrides(scenario, Scenario, base)
@@ -111,7 +119,64 @@ def run_experiment(spec: ExperimentSpec, scenarios: list[Path], output: Path, pr
     atomic_write_text(output / "experiment.json", json.dumps(report, indent=1) + "\n")
     atomic_write_text(output / "table5.csv", format_csv(report))
     atomic_write_text(output / "table5.md", format_markdown(report))
+    atomic_write_text(output / "table.md", format_comparison(report, spec))
+    write_comparison_plot(report, spec, output / "table.png")
     return report
+
+
+def _row_figures(row: dict) -> dict:
+    runs = [r for r in row["runs"] if r is not None]
+    times = [r["time_to_first_collision_s"] for r in runs if r["collided"]]
+    legs = [r.get("legs_per_minute") or (60.0 * r["legs_completed"] / r["duration_run_s"]
+                                         if r["duration_run_s"] else 0.0) for r in runs]
+    clearances = [r["min_clearance_m"] for r in runs if r["min_clearance_m"] is not None]
+    return {"runs": len(runs), "collided": sum(r["collided"] for r in runs),
+            "median_ttc": float(np.median(times)) if times else None,
+            "legs_per_minute": float(np.mean(legs)) if legs else 0.0,
+            "min_clearance": float(np.min(clearances)) if clearances else None}
+
+
+def format_comparison(report: dict, spec: ExperimentSpec) -> str:
+    """Every row: collisions, time to first collision, legs/min and its ratio to the row's baseline, clearance."""
+    figures = {row["label"]: _row_figures(row) for row in report["rows"]}
+    baselines = {row.label: row.baseline for row in spec.rows}
+    lines = [f"# {report['name']}: collisions and cycle rate per row", "",
+             "| row | runs | collided | median time to first collision (s) | legs/min | vs baseline | "
+             "min clearance (m) |", "|---|---|---|---|---|---|---|"]
+    for label, f in figures.items():
+        base = figures.get(baselines.get(label) or "")
+        ratio = f"{f['legs_per_minute'] / base['legs_per_minute']:.0%} of {baselines[label]}" \
+            if base and base["legs_per_minute"] > 0 else "-"
+        ttc = "NC" if f["median_ttc"] is None else f"{f['median_ttc']:.1f}"
+        clearance = "-" if f["min_clearance"] is None else f"{f['min_clearance']:.3f}"
+        lines.append(f"| {label} | {f['runs']} | {f['collided']} | {ttc} | {f['legs_per_minute']:.1f} | {ratio} | "
+                     f"{clearance} |")
+    lines += ["", f"{report['iterations']} seeds per row from {report['first_seed']}; NC = no collision. "
+              f"Wall time {report['wall_time_s']:.0f} s."]
+    return "\n".join(lines) + "\n"
+
+
+def write_comparison_plot(report: dict, spec: ExperimentSpec, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figures = [(row["label"], _row_figures(row)) for row in report["rows"]]
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(figures)), 4.0))
+    labels = [label for label, _ in figures]
+    rates = [f["legs_per_minute"] for _, f in figures]
+    colours = ["tab:red" if f["collided"] else "tab:green" for _, f in figures]
+    ax.bar(range(len(figures)), rates, color=colours)
+    for k, (_, f) in enumerate(figures):
+        ax.text(k, rates[k], f"{f['collided']}/{f['runs']} hit", ha="center", va="bottom", fontsize=8)
+    ax.set_xticks(range(len(figures)), labels, rotation=30, ha="right", fontsize=8)
+    ax.set_ylabel("legs per minute (mean)")
+    ax.set_title(f"{report['name']}: cycle rate; red = some run collided")
+    fig.tight_layout()
+    staging = path.with_name(f".{path.name}.partial.png")
+    fig.savefig(staging, dpi=110)
+    plt.close(fig)
+    staging.replace(path)
 
 
 def _cell(summary: dict) -> str:
