@@ -27,7 +27,13 @@ $(PEER_STAMP):
 peer-env: $(PEER_STAMP)
 
 demo: $(STAMP)
-	$(BIN)/rmini run scenarios/seed_dynamic_50.yaml
+	@echo "== paper mode: the paper's arm, snapshot at each leg start (stops at first contact)"
+	$(BIN)/rmini run scenarios/seed_dynamic_50.yaml --output results/demo_paper
+	@echo "== predictive mode: sensor -> estimator -> space-time legs, re-checked at 50 Hz (2 minutes)"
+	$(BIN)/rmini run scenarios/seed_dynamic_50.yaml --mode predictive --duration 120 \
+		--set perception.noise_std_m=0.005 --set perception.latency_s=0.03 --set planning.latency=measured \
+		--output results/demo_predictive
+	$(BIN)/rmini compare results/demo_paper results/demo_predictive
 
 test: $(STAMP) $(PEER_STAMP)
 	$(BIN)/ruff check rmini_drake tests tools

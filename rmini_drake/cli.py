@@ -13,6 +13,7 @@ from rmini_drake.commands import (
     bench_sim,
     bench_sweep,
     command_peer,
+    compare,
     diagram,
     driver,
     emulate_arm,
@@ -23,8 +24,8 @@ from rmini_drake.commands import (
 )
 from rmini_drake.errors import RminiUserError
 
-COMMANDS = [model, run, experiment, sweep, bench, bench_ik, bench_sim, bench_sweep, diagram, driver, emulate_arm,
-            command_peer]
+COMMANDS = [model, run, compare, experiment, sweep, bench, bench_ik, bench_sim, bench_sweep, diagram, driver,
+            emulate_arm, command_peer]
 
 
 def build_parser() -> argparse.ArgumentParser:

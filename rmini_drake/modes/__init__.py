@@ -51,7 +51,8 @@ class PlanningMode(Protocol):
     name: str
 
     def add_to_builder(self, builder, *, scenario, problem, station, obstacles: dict, command_input,
-                       position_measured, initial_position, first_target: int, start_path=None) -> PlanningHandles:
+                       position_measured, initial_position, first_target: int, start_path=None,
+                       meshcat=None) -> PlanningHandles:
         """Adds the mode's planning systems to `builder` and connects them.
 
         station: the station system (already in the builder); obstacles: moving obstacle
@@ -60,7 +61,7 @@ class PlanningMode(Protocol):
         position_measured: the station's measured joints output; initial_position: where
         the station's arm starts; first_target: the cycle target of the first leg;
         start_path: joint waypoints to follow before the first leg (out of the clearance
-        margin), or None.
+        margin), or None; meshcat: where the run is drawn (a mode may draw its own beliefs).
         """
 
 

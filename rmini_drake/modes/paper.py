@@ -39,7 +39,8 @@ class PaperMode:
     name = "paper"
 
     def add_to_builder(self, builder, *, scenario, problem, station, obstacles: dict, command_input,
-                       position_measured, initial_position, first_target: int, start_path=None) -> PlanningHandles:
+                       position_measured, initial_position, first_target: int, start_path=None,
+                       meshcat=None) -> PlanningHandles:
         spec = scenario.spec
         planning = spec.planning
         planner = builder.AddSystem(CycleSpacePlanner(

@@ -22,6 +22,7 @@ from rmini_drake.modes.paper import cycle_targets
 from rmini_drake.planning.motion_planner import MotionPlanner
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.predictive.estimator import REGION_POINTS, EstimatorSpec, ObstacleEstimator
+from rmini_drake.predictive.ghosts import PredictionGhosts
 from rmini_drake.predictive.planner import PredictiveCyclePlanner, PredictiveSettings
 from rmini_drake.predictive.reactions import refuge_candidates
 from rmini_drake.predictive.sensor import ObstacleSensor, SensorSpec
@@ -83,7 +84,7 @@ class PredictiveMode:
 
     def add_to_builder(self, builder, *, scenario, problem, station, obstacles: dict, command_input,
                        position_measured, initial_position, first_target: int, start_path=None,
-                       measurements_port=None) -> PlanningHandles:
+                       meshcat=None, measurements_port=None) -> PlanningHandles:
         spec = scenario.spec
         names = list(obstacles)
         if measurements_port is None:
@@ -109,6 +110,10 @@ class PredictiveMode:
             settings=settings, first_target=first_target, start_path=start_path,
             region_planner=region_planner(scenario, leg_planner.planner.settings) if names else None))
         builder.Connect(estimator.GetOutputPort("prediction"), planner.GetInputPort("obstacle_prediction"))
+        if meshcat is not None and names:
+            ghosts = builder.AddSystem(PredictionGhosts(meshcat, scenario.moving_obstacles,
+                                                        period_s=1.0 / spec.output.replay_fps))
+            builder.Connect(estimator.GetOutputPort("prediction"), ghosts.GetInputPort("obstacle_prediction"))
         builder.Connect(position_measured, planner.GetInputPort("position_measured"))
         follower = builder.AddSystem(CommandFollower())
         builder.Connect(planner.GetOutputPort("command_trajectory"), follower.get_input_port())

@@ -434,7 +434,7 @@ class PredictiveCyclePlanner(LeafSystem):
             # arm was parked when this leg began, unless it is already heading there.
             # Or on to the leg's target, when that is sooner (the leg is nearly done).
             retreat = straight_segments([stop.stop_q, s.origin_q], stop.stop_time_s, self._full_v, self._brake_a)
-            heading_back = np.allclose(old.final_position, s.origin_q) and old.end_time >= t
+            heading_back = np.allclose(old.final_position, s.origin_q)  # on the way there, or there already
             finishing = s.leg_active and s.leg_end_s - t <= retreat[-1].t1 - t
             if heading_back or finishing:
                 self._quiet_until = t + settings.keep_cooldown_s

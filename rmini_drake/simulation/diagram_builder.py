@@ -72,7 +72,8 @@ def build_simulation(scenario: LoadedScenario, problem: PlanningProblem, *, stat
     planning = planning_mode(spec.planning.mode).add_to_builder(
         builder, scenario=scenario, problem=problem, station=station_system, obstacles=obstacles,
         command_input=station_system.GetInputPort("r_mini.position"), position_measured=measured,
-        initial_position=station.initial_position, first_target=first_target, start_path=start_path)
+        initial_position=station.initial_position, first_target=first_target, start_path=start_path,
+        meshcat=station.meshcat)
 
     # The monitor measures on the planning world's model (its own context): no extra plant.
     distances = ObstacleDistances(problem.world)

@@ -40,6 +40,12 @@ def write_timeseries(sim, context, path: Path, until_s: float) -> None:
             writer.writerow(["" if not np.isfinite(v) else f"{v:.6g}" for v in row])
 
 
+# Reaction kinds (the predictive planner's events) marked on joints.png: kinds -> (colour, legend).
+REACTION_MARKS = {("replan",): ("tab:purple", "replan"),
+                  ("stop", "unsafe_stop", "late_stop"): ("tab:red", "stop"),
+                  ("retreat", "unsafe_retreat"): ("tab:green", "retreat")}
+
+
 def write_joint_plot(sim, context, path: Path, until_s: float, summary) -> None:
     """Joints over time (commanded and measured), obstacle presence and proximity shaded (Fig. 9)."""
     import matplotlib
@@ -48,6 +54,8 @@ def write_joint_plot(sim, context, path: Path, until_s: float, summary) -> None:
 
     header, rows = collect_timeseries(sim, context, until_s)
     t = rows[:, 0]
+    metrics = getattr(sim.planner, "metrics", None)  # the predictive planner's record of its reactions
+    reactions = list(metrics.events) if metrics is not None else []
     fig, axes = plt.subplots(6, 1, figsize=(11, 10), sharex=True)
     clearance = rows[:, header.index("clearance_min_m")]
     near = np.isfinite(clearance) & (clearance < 0.15)
@@ -64,7 +72,11 @@ def write_joint_plot(sim, context, path: Path, until_s: float, summary) -> None:
                         label="obstacle within 0.15 m")
         if summary.collided:
             ax.axvline(summary.time_to_first_collision_s, color="crimson", lw=1.5, label="first collision")
-    axes[0].legend(loc="upper right", fontsize=7, ncol=5)
+        for kind, (colour, label) in REACTION_MARKS.items():
+            times = [e[0] for e in reactions if e[1] in kind and e[0] <= until_s]
+            for k, when in enumerate(times):
+                ax.axvline(when, color=colour, lw=0.7, alpha=0.8, label=label if k == 0 else None)
+    axes[0].legend(loc="upper right", fontsize=7, ncol=8)
     axes[-1].set_xlabel("time [s]")
     outcome = (f"first collision at {summary.time_to_first_collision_s:.2f} s" if summary.collided
                else "no collision")

@@ -41,12 +41,17 @@ def make_station(scenario, *, hardware: bool, meshcat=None, initial_position=Non
             from rmini_drake.errors import RminiUserError
 
             raise RminiUserError(f"{scenario.source}: --hardware needs a 'hardware:' block (lcm_url, channels)")
-        return make_hardware_station(spec=scenario.spec.hardware, static_obstacles=static, moving_obstacles=moving,
-                                     urdf_path=scenario.robot_model, lcm=lcm, meshcat=meshcat, replay_fps=replay_fps)
+        handles = make_hardware_station(spec=scenario.spec.hardware, static_obstacles=static,
+                                        moving_obstacles=moving, urdf_path=scenario.robot_model, lcm=lcm,
+                                        meshcat=meshcat, replay_fps=replay_fps)
+        handles.meshcat = meshcat
+        return handles
     from rmini_drake.station.sim import make_sim_station
 
     if initial_position is None:
         raise ValueError("make_station(hardware=False) needs the initial_position (the initial target's joints)")
-    return make_sim_station(static_obstacles=static, moving_obstacles=moving,
+    handles = make_sim_station(static_obstacles=static, moving_obstacles=moving,
                             time_step=scenario.spec.simulation.time_step_s, urdf_path=scenario.robot_model,
                             initial_position=initial_position, meshcat=meshcat, replay_fps=replay_fps)
+    handles.meshcat = meshcat
+    return handles

@@ -19,6 +19,7 @@ class StationHandles:
     initial_position: the joints the arm starts at (6); the station set it itself.
     hardware: True for the physical arm (the run then goes at real time).
     visualizer: the MeshcatVisualizer inside the station, when built with a meshcat.
+    meshcat: that Meshcat (the predictive mode draws its predicted obstacles there).
     """
 
     diagram: object
@@ -29,6 +30,7 @@ class StationHandles:
     initial_position: np.ndarray
     hardware: bool = False
     visualizer: object | None = None
+    meshcat: object | None = None  # what the visualizer draws into (other systems may draw there too)
 
 
 def add_meshcat(builder, scene_graph, meshcat, replay_fps: float):
