@@ -446,10 +446,10 @@ class PredictiveCyclePlanner(LeafSystem):
             kind = "retreat" if safe else "unsafe_retreat"
             if not safe:
                 # Nothing is predicted safe. Rank keeping the current command, stopping and the
-                # best retreat (the leg's origin first: the arm was parked there) by how long each
-                # stays clear of the prediction, in buckets of `fallback_bucket_s`; within a
-                # bucket the order of preference is retreat to the origin, stop, keep, other
-                # retreats: when the motion cannot be foreseen, go back to where the arm rested.
+                # best retreat (the leg's origin first: the arm was parked there) by how deep and
+                # how long each would intrude into the predicted occupancy of all obstacles, then
+                # by how long each stays clear (buckets of `fallback_bucket_s`), then in the order
+                # retreat to the origin, stop, keep, other retreats.
                 horizon_end = t + settings.react_horizon_s + settings.hold_horizon_s
                 keep_motion = self._checker.sample(old, t, horizon_end)
                 stop_motion = self._concat(prefix_motion, hold)
@@ -459,7 +459,11 @@ class PredictiveCyclePlanner(LeafSystem):
                 bucket = settings.fallback_bucket_s
 
                 def rank(motion, preference):
-                    return (np.floor(min(self._clear_until(motion, prediction), 1e6) / bucket), preference)
+                    # Less intrusion into the predicted occupancy (depth x time, summed over every
+                    # obstacle, in 1 mm s steps) first, then later first conflict, then preference.
+                    intrusion = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m) / 1e-3)
+                    return (-intrusion, np.floor(min(self._clear_until(motion, prediction), 1e6) / bucket),
+                            preference)
                 keep_rank = rank(keep_motion, 1)
                 stop_rank = rank(stop_motion, 2)
                 retreat_rank = rank(retreat_motion, 3 if to_origin else 0)
@@ -467,7 +471,7 @@ class PredictiveCyclePlanner(LeafSystem):
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
                     self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "
-                                                f"stays clear as long as any (to {keep_rank[0] * bucket:.2f} s)"))
+                                                f"intrudes least ({-keep_rank[0]:.0f} mm s)"))
                     return None
                 if stop_rank >= retreat_rank:
                     kind = "unsafe_stop"

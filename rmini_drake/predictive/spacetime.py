@@ -158,6 +158,22 @@ class SpaceTimeChecker:
         finer = self._sampled(np.linspace(lo, hi, count), motion.evaluate, motion.shift)
         return self.first_conflict(finer, prediction, margin_m, depth=depth + 1) is None
 
+    def intrusion(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float) -> float:
+        """How far and how long the motion goes into the predicted occupancy (m s, summed over
+        obstacles and samples): 0 for a motion that keeps clear; ranks motions that do not."""
+        centres, needed = self.requirements(motion, prediction, margin_m, allowance=False)
+        if needed.shape[1] == 0 or len(motion.times) < 2:
+            return 0.0
+        dt = np.diff(motion.times, append=motion.times[-1])
+        total = 0.0
+        for k in range(len(motion.times)):
+            present = np.array([c is not None for c in centres[k]])
+            if not present.any() or dt[k] <= 0:
+                continue
+            d = self.distances(motion.qs[k], centres[k])
+            total += float(np.sum(np.maximum(0.0, np.where(present, np.minimum(needed[k], 10.0) - d, 0.0)))) * dt[k]
+        return total
+
     def min_slack(self, motion: SampledMotion, prediction: ScenePrediction) -> float:
         """The smallest clearance minus requirement over the motion (no early exit)."""
         centres, needed = self.requirements(motion, prediction, 0.0)
