@@ -18,13 +18,14 @@ from rmini_drake.commands import (
     emulate_arm,
     experiment,
     model,
+    obstacle_tracker,
     run,
     sweep,
 )
 from rmini_drake.errors import RminiUserError
 
 COMMANDS = [model, run, experiment, sweep, bench, bench_ik, bench_sim, bench_sweep, diagram, driver, emulate_arm,
-            command_peer]
+            command_peer, obstacle_tracker]
 
 
 def build_parser() -> argparse.ArgumentParser:

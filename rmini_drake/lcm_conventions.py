@@ -22,6 +22,12 @@ The hardware station subscribes to
   within the reset tolerance of the measured one.
 * RMINI_DRIVER_DIAG `drake.lcmt_drake_signal`, 10 Hz: named values `DIAG_FIELDS` — the
   fault bits, link and rejection counters, loop and status rates.
+* RMINI_OBSTACLES `drake.lcmt_drake_signal`, from an obstacle tracker (predictive mode,
+  `perception.source: lcm`; `rmini obstacle-tracker` stands in for one): one message per
+  sample of one or more obstacles, `timestamp` = the sample time [µs, the diagram's clock:
+  time since the run started], `coord` names `<obstacle>.x`, `<obstacle>.y`, `<obstacle>.z`
+  (world frame, m) and `val` the values; an obstacle not in view is left out. Names the
+  scenario does not have are ignored. The diagram's subscriber is its `LcmObstacleMeasurements`.
 
 `r_mini.fault`, the stations' fault output: `STATION_FAULT_NONE` (0) when `robot_mode` is
 kIdle or kMove (`is_healthy`), `STATION_FAULT_ROBOT_MODE` (1) for any other mode
@@ -41,6 +47,8 @@ COMMAND_CHANNEL = "RMINI_COMMAND"
 STATUS_CHANNEL = "RMINI_STATUS"
 RESET_CHANNEL = "RMINI_RESET"
 DIAG_CHANNEL = "RMINI_DRIVER_DIAG"
+OBSTACLES_CHANNEL = "RMINI_OBSTACLES"
+OBSTACLE_AXES = ("x", "y", "z")  # RMINI_OBSTACLES coord names: f"{obstacle}.{axis}"
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 STATUS_TIMEOUT_S = 0.1  # the diagram: status older than this is a fault (STATION_FAULT_STALE)
 STARTUP_TIMEOUT_S = 5.0  # the diagram: how long to wait for the driver's first status

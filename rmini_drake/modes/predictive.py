@@ -83,7 +83,10 @@ class PredictiveMode:
 
     def add_to_builder(self, builder, *, scenario, problem, station, obstacles: dict, command_input,
                        position_measured, initial_position, first_target: int, start_path=None,
-                       measurements_port=None) -> PlanningHandles:
+                       measurements_port=None, perception_ok_port=None) -> PlanningHandles:
+        """`measurements_port`: a MeasurementSet output to use instead of a sensor of the true
+        obstacle states (an external tracker); `perception_ok_port`: a 1-vector, 0 while that
+        tracker is stale or absent, wired to the planner's `perception_ok` (no leg starts)."""
         spec = scenario.spec
         names = list(obstacles)
         if measurements_port is None:
@@ -110,6 +113,8 @@ class PredictiveMode:
             region_planner=region_planner(scenario, leg_planner.planner.settings) if names else None))
         builder.Connect(estimator.GetOutputPort("prediction"), planner.GetInputPort("obstacle_prediction"))
         builder.Connect(position_measured, planner.GetInputPort("position_measured"))
+        if perception_ok_port is not None:
+            builder.Connect(perception_ok_port, planner.GetInputPort("perception_ok"))
         follower = builder.AddSystem(CommandFollower())
         builder.Connect(planner.GetOutputPort("command_trajectory"), follower.get_input_port())
         builder.Connect(follower.get_output_port(), command_input)

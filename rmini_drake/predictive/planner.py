@@ -79,6 +79,8 @@ class ModeMetrics:
     retreats: int = 0
     stops: int = 0
     unsafe_fallbacks: int = 0
+    perception_hold_s: float = 0.0  # time a leg start waited for perception_ok
+    perception_holding: bool = False
 
     def __deepcopy__(self, memo):
         return self  # an append-only log shared across Drake's copies of the state
@@ -144,12 +146,16 @@ class PredictiveCyclePlanner(LeafSystem):
         input_ports:
         - position_measured  (6)
         - obstacle_prediction  (abstract ScenePrediction, from ObstacleEstimator)
+        - perception_ok  (1; optional: unconnected is 1. 0 (a stale or absent tracker): no leg starts)
         output_ports:
         - command_trajectory  (abstract JointCommandTrajectory)
         - cycle_status  ([legs_completed, legs_failed, legs_started, leg_active])
         - mode_status  ([replans, retreats, stops, stopped (0/1)])
 
     State: one abstract PredictiveState, updated every `settings.recheck_period_s`.
+    While `perception_ok` is 0 the planner holds where it is (a running leg is still
+    re-checked and reacted to) and records a "perception_hold" event when the hold begins
+    (`ModeMetrics.perception_hold_s`: how long legs waited for it).
     """
 
     def __init__(self, *, leg_planner: LegPlanner, checker: SpaceTimeChecker, targets: list, q_initial,
@@ -193,6 +199,7 @@ class PredictiveCyclePlanner(LeafSystem):
                                        self._calc_command, prerequisites_of_calc={self.xa_ticket()})
         self.DeclareVectorOutputPort("cycle_status", 4, self._calc_status, prerequisites_of_calc={self.xa_ticket()})
         self.DeclareVectorOutputPort("mode_status", 4, self._calc_mode_status, prerequisites_of_calc={self.xa_ticket()})
+        self._perception_ok = self.DeclareVectorInputPort("perception_ok", 1)
         self.DeclarePeriodicUnrestrictedUpdateEvent(settings.recheck_period_s, 0.0, self._update)
 
     # -- outputs -------------------------------------------------------------------------
@@ -240,11 +247,25 @@ class PredictiveCyclePlanner(LeafSystem):
             new = self._react(t, s, prediction, began, conflict) or new
         elif not s.leg_active and t + 1e-9 >= s.retry_at_s:
             # At rest (a conflict beyond the reaction horizon is only watched: it is re-checked
-            # next tick with fresher data): try to start the next leg.
-            new = self._start_leg(t, s, prediction, began)
+            # next tick with fresher data): try to start the next leg, if perception is live.
+            if self._perception_live(context, t):
+                new = self._start_leg(t, s, prediction, began)
         self.metrics.wall_total_s += time.perf_counter() - began
         if new is not None:
             state.get_mutable_abstract_state(self._state).set_value(new)
+
+    def _perception_live(self, context, t: float) -> bool:
+        """perception_ok (1 when unconnected); a hold is logged when it begins and timed while it lasts."""
+        ok = not self._perception_ok.HasValue(context) or self._perception_ok.Eval(context)[0] > 0.5
+        m = self.metrics
+        if not ok:
+            if not m.perception_holding:
+                m.events.append((t, "perception_hold", "no fresh obstacle measurements: holding, no leg starts"))
+            m.perception_hold_s += self._settings.recheck_period_s
+        elif m.perception_holding:
+            m.events.append((t, "perception_live", "fresh obstacle measurements again"))
+        m.perception_holding = not ok
+        return ok
 
     def _recheck(self, t: float, command: JointCommandTrajectory, prediction):
         """The committed command from t to its end, then `hold_horizon_s` parked, against the

@@ -215,9 +215,20 @@ def _validate_run_settings(source: str, spec: Scenario) -> None:
         raise located(source, "output.replay_fps", f"must be positive, got {spec.output.replay_fps}")
 
 
+PERCEPTION_SOURCES = ("synthetic", "lcm")
+
+
 def _validate_perception(source: str, spec: Scenario) -> None:
-    """The perception and predictive blocks: rates positive, noise and latency >= 0, dropout in [0, 1)."""
+    """The perception and predictive blocks: a known source, a channel, rates and timeout positive,
+    noise and latency >= 0, dropout in [0, 1)."""
     p = spec.perception
+    if p.source not in PERCEPTION_SOURCES:
+        raise located(source, "perception.source",
+                      f"unknown source {p.source!r} (choose from {', '.join(PERCEPTION_SOURCES)})")
+    if not isinstance(p.channel, str) or not p.channel.strip():
+        raise located(source, "perception.channel", "must be a non-empty LCM channel name")
+    if not (np.isfinite(p.timeout_s) and p.timeout_s > 0):
+        raise located(source, "perception.timeout_s", f"must be a positive time in s, got {p.timeout_s}")
     if not (np.isfinite(p.rate_hz) and p.rate_hz > 0):
         raise located(source, "perception.rate_hz", f"must be a positive rate in Hz, got {p.rate_hz}")
     for field_name in ("noise_std_m", "latency_s"):

@@ -96,8 +96,17 @@ class PlanningModeSpec:
 
 @dataclass
 class PerceptionSpec:
-    """What the obstacle sensor delivers (predictive mode): ObstacleSensor's settings."""
+    """What the obstacle sensor delivers (predictive mode): ObstacleSensor's settings.
 
+    source 'synthetic': the diagram's ObstacleSensor samples the simulated obstacles;
+    'lcm': an external tracker publishes them on `channel` (the hardware station's LCM;
+    `rmini obstacle-tracker` stands in for one), and the planner holds while no message
+    newer than `timeout_s` has arrived (before the first leg and once an obstacle was seen).
+    """
+
+    source: str = "synthetic"  # synthetic | lcm
+    channel: str = lcm_conventions.OBSTACLES_CHANNEL  # with source 'lcm': where the tracker publishes
+    timeout_s: float = 0.5  # with source 'lcm': tracker silence longer than this holds the planner
     rate_hz: float = 30.0  # obstacle pose measurements per second
     noise_std_m: float = 0.0  # Gaussian noise on each measured position, per axis
     latency_s: float = 0.0  # age of a measurement when it arrives

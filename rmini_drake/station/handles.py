@@ -19,6 +19,8 @@ class StationHandles:
     initial_position: the joints the arm starts at (6); the station set it itself.
     hardware: True for the physical arm (the run then goes at real time).
     visualizer: the MeshcatVisualizer inside the station, when built with a meshcat.
+    lcm: the hardware station's DrakeLcm (its LcmInterfaceSystem pumps it): other LCM
+      systems of the diagram, e.g. an obstacle tracker's subscriber, use it too.
     """
 
     diagram: object
@@ -29,6 +31,7 @@ class StationHandles:
     initial_position: np.ndarray
     hardware: bool = False
     visualizer: object | None = None
+    lcm: object | None = None
 
 
 def add_meshcat(builder, scene_graph, meshcat, replay_fps: float):

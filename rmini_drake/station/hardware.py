@@ -120,4 +120,4 @@ def make_hardware_station(*, spec: HardwareSpec, static_obstacles, moving_obstac
     diagram.set_name("hardware_station")
     return StationHandles(diagram=diagram, plant=plant, scene_graph=scene_graph, arm=arm,
                           obstacle_frames=scene.moving_frames, initial_position=q_initial, hardware=True,
-                          visualizer=visualizer)
+                          visualizer=visualizer, lcm=lcm)

@@ -67,7 +67,7 @@ def _samples(command: JointCommandTrajectory, t0, t1, dt=0.002):
 def test_ports_are_named(setting):
     dut = _dut(setting)
     assert [dut.get_input_port(i).get_name() for i in range(dut.num_input_ports())] == \
-        ["position_measured", "obstacle_prediction"]
+        ["position_measured", "obstacle_prediction", "perception_ok"]
     assert [dut.get_output_port(i).get_name() for i in range(dut.num_output_ports())] == \
         ["command_trajectory", "cycle_status", "mode_status"]
 
@@ -76,6 +76,23 @@ def test_with_nothing_seen_the_cycle_runs(setting):
     dut = _dut(setting)
     simulator = _run(dut, ScenePrediction.nothing_seen(1), 6.0)
     assert dut.cycle_state(simulator.get_context()).legs_completed >= 1
+
+
+def test_while_perception_is_not_ok_no_leg_starts_and_the_hold_is_reported(setting):
+    dut = _dut(setting)
+    context = dut.CreateDefaultContext()
+    dut.GetInputPort("position_measured").FixValue(context, np.zeros(6))
+    dut.GetInputPort("perception_ok").FixValue(context, [0.0])  # a stale or absent tracker
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 2.0, context, Simulator(dut, context))
+    state = dut.cycle_state(context)
+    assert len(state.log) == 0 and not state.leg_active  # held: not one leg started
+    np.testing.assert_allclose(dut.GetOutputPort("command_trajectory").Eval(context).value(2.0), setting[1].start_q)
+    assert dut.metrics.perception_hold_s == pytest.approx(2.0, abs=0.05)
+    assert [e[1] for e in dut.metrics.events] == ["perception_hold"]  # reported once, when it began
+    dut.GetInputPort("perception_ok").FixValue(context, [1.0])  # the tracker is back
+    simulator.AdvanceTo(6.0)
+    assert dut.cycle_state(context).legs_completed >= 1
+    assert [e[1] for e in dut.metrics.events][:2] == ["perception_hold", "perception_live"]
 
 
 def test_a_leg_keeps_clear_of_an_obstacle_predicted_to_stand_on_the_direct_path(setting):

@@ -1,0 +1,45 @@
+# The predictive mode on the physical arm: the moving-obstacle scene of seed_dynamic_10 at the
+# favoured 0.06 Hz reading, planned in space and time against measurements of the cylinder.
+# The cylinder is synthetic (simulated in the diagram) unless `perception.source: lcm`, when
+# its measurements come from a tracker over LCM (README "Predictive mode on the arm"):
+#   rmini emulate-arm --pty            # or a real arm
+#   rmini driver --port /dev/pts/N
+#   rmini obstacle-tracker scenarios/hardware_predictive.yaml   # only with perception.source: lcm
+#   rmini run scenarios/hardware_predictive.yaml --hardware
+name: hardware_predictive
+initial:
+  pose: [0.0, 0.71, 0.0, 0.71, 0.43, 0.25, 0.42]
+goal:
+  pose: [0.0, 0.71, 0.0, 0.71, 0.46, -0.29, 0.43]
+moving_obstacles:
+  - name: cylinder
+    shape: cylinder
+    size: [0.1, 1.0]
+    appear_time_s: 3.0
+    harmonic:
+      center: [1.0, 0.0, 0.5]
+      axis: [1.0, 0.0, 0.0]
+      amplitude_m: 0.7
+      frequency_hz: 0.06
+      phase_rad: 0.0
+planner:
+  name: RRTConnect
+  time_limit_s: 2.0
+  seed: 0
+planning:
+  mode: predictive
+  latency: measured
+perception:
+  source: synthetic
+  channel: RMINI_OBSTACLES
+  rate_hz: 30.0
+  timeout_s: 0.5
+speed_scaling: 0.5
+duration_s: 60.0
+stop_on_first_collision: true
+hardware:
+  lcm_url: udpm://239.255.76.67:7667?ttl=0
+  command_channel: RMINI_COMMAND
+  status_channel: RMINI_STATUS
+  status_timeout_s: 0.1
+  startup_timeout_s: 5.0
