@@ -1,5 +1,5 @@
 # The predictive mode on the physical arm: the moving-obstacle scene of seed_dynamic_10 at the
-# favoured 0.06 Hz reading, planned in space and time against measurements of the cylinder.
+# favoured 0.06 Hz reading (appearing at 5.5 s, during the second leg), planned in space and time against measurements of the cylinder.
 # The cylinder is synthetic (simulated in the diagram) unless `perception.source: lcm`, when
 # its measurements come from a tracker over LCM (README "Predictive mode on the arm"):
 #   rmini emulate-arm --pty            # or a real arm
@@ -15,7 +15,7 @@ moving_obstacles:
   - name: cylinder
     shape: cylinder
     size: [0.1, 1.0]
-    appear_time_s: 3.0
+    appear_time_s: 5.5
     harmonic:
       center: [1.0, 0.0, 0.5]
       axis: [1.0, 0.0, 0.0]
@@ -29,12 +29,20 @@ planner:
 planning:
   mode: predictive
   latency: measured
+predictive:
+  # The driver latches a command 0.3 rad from the measured pose: retreats at the model's full
+  # velocity limits outrun the arm's measured pose (joint lag, LCM and serial latency) by more.
+  reaction_speed_scaling: 0.5
+  # A leg search that finds nothing tries every start delay up to max_wait_s: a shorter list
+  # keeps the diagram's ticks short (a tick longer than the driver's 100 ms command expiry
+  # stops the arm, and the catch-up after it can exceed the jump threshold).
+  max_wait_s: 1.0
 perception:
   source: synthetic
   channel: RMINI_OBSTACLES
   rate_hz: 30.0
   timeout_s: 0.5
-speed_scaling: 0.5
+speed_scaling: 0.2
 duration_s: 60.0
 stop_on_first_collision: true
 hardware:

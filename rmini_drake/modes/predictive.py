@@ -107,7 +107,8 @@ class PredictiveMode:
         planner = builder.AddSystem(PredictiveCyclePlanner(
             leg_planner=leg_planner, checker=SpaceTimeChecker(problem.world), targets=cycle_targets(scenario),
             q_initial=np.asarray(initial_position), obstacle_count=len(names),
-            full_velocity_limit=description.velocity_limits, full_acceleration_limit=description.acceleration_limits,
+            full_velocity_limit=description.velocity_limits * spec.predictive.reaction_speed_scaling,
+            full_acceleration_limit=description.acceleration_limits,
             refuges=refuges, latency_model=planning.latency, fixed_latency_s=planning.fixed_latency_s,
             settings=settings, first_target=first_target, start_path=start_path,
             region_planner=region_planner(scenario, leg_planner.planner.settings) if names else None))

@@ -248,6 +248,9 @@ def _validate_perception(source: str, spec: Scenario) -> None:
         value = getattr(q, field_name)
         if not (np.isfinite(value) and value > 0):
             raise located(source, f"predictive.{field_name}", f"must be positive, got {value}")
+    if not (np.isfinite(q.reaction_speed_scaling) and 0 < q.reaction_speed_scaling <= 1):
+        raise located(source, "predictive.reaction_speed_scaling",
+                      f"must be in (0, 1] (a fraction of the velocity limits), got {q.reaction_speed_scaling}")
     if q.recheck_rate_hz < 50:
         raise located(source, "predictive.recheck_rate_hz",
                       f"must be at least 50 Hz (how often the committed command is re-checked), "

@@ -130,6 +130,10 @@ class PredictiveSpec:
     confidence: float = 3.0  # sigma multiplier of the prediction's radii
     max_obstacle_speed_mps: float = 3.0  # no obstacle is faster: bounds a velocity not yet measured
     learn_periodic: bool = True  # learn a periodic model when an obstacle's motion repeats
+    # Retreats go at this fraction of the model's velocity limits (1: full). On the arm a retreat
+    # at the full limits outruns the measured pose (joint lag + LCM/serial latency) by more than
+    # the driver's 0.3 rad jump threshold, which then latches: scenarios/hardware_predictive.yaml uses 0.5.
+    reaction_speed_scaling: float = 1.0
 
 
 @dataclass

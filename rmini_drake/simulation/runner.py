@@ -66,6 +66,7 @@ class RunSummary:
     recheck_latency_p95_s: float | None = None  # predictive mode: one re-check of the committed command
     replan_latency_p95_s: float | None = None  # leg starts and reactions (paper mode: its leg planning)
     mode_compute_share: float | None = None  # the mode's wall time / simulated time
+    perception_hold_s: float = 0.0  # predictive mode: time legs waited for fresh measurements (tracker)
 
     def paragraph(self) -> str:
         outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s "
@@ -82,6 +83,8 @@ class RunSummary:
                 f"{self.legs_per_minute:.1f} legs/min"
                 + (f"; {self.replans} replans, {self.stops} stops, {self.retreats} retreats; re-check p95 "
                    f"{_fmt_ms(self.recheck_latency_p95_s)}" if self.mode == "predictive" else "")
+                + (f"; held {self.perception_hold_s:.1f} s for fresh obstacle measurements"
+                   if self.perception_hold_s > 0 else "")
                 + f". Simulated {self.duration_run_s:.1f} s in {self.wall_time_s:.1f} s of wall time "
                 f"({self.real_time_factor:.1f}x real time).")
 
@@ -248,7 +251,8 @@ def _mode_figures(sim: SimulationDiagram, context, planning_walls, run_s: float,
         figures.update(replans=metrics.replans, retreats=metrics.retreats, stops=metrics.stops,
                        recheck_latency_p95_s=_p95(metrics.recheck_walls),
                        replan_latency_p95_s=_p95(metrics.replan_walls),
-                       mode_compute_share=metrics.wall_total_s / run_s if run_s > 0 else None)
+                       mode_compute_share=metrics.wall_total_s / run_s if run_s > 0 else None,
+                       perception_hold_s=metrics.perception_hold_s)
     return figures
 
 

@@ -1,9 +1,14 @@
 """The predictive mode on the hardware path: `rmini run --hardware --mode predictive` against
 `rmini driver` + `rmini emulate-arm` (three processes), the cylinder synthetic (simulated in
 the diagram and sensed by its ObstacleSensor) or measured by `rmini obstacle-tracker` over
-LCM (a fourth process)."""
+LCM (a fourth process), and without a tracker (the planner holds).
+
+The driver and the emulated arm get a real-time priority when the tests may set one (root):
+on this shared 2-core machine the predictive diagram and other jobs otherwise starve their
+100 Hz loops past the arm's 200 ms watchdog (README "Predictive mode on the arm")."""
 
 import json
+import os
 import time
 
 import pytest
@@ -12,7 +17,8 @@ from helpers import REPO as REPO_ROOT
 
 SCENARIO = REPO_ROOT / "scenarios" / "hardware_predictive.yaml"
 FAST_GUARD = ("--startup-guard", "0.2")
-DURATION_S = 25  # the cylinder (0.06 Hz) appears at 3 s, after the first leg started
+DURATION_S = 14  # the cylinder (0.06 Hz) appears at 5.5 s, during the second leg
+LCM_SOURCE = ("--set", "perception.source=lcm")
 
 
 @pytest.fixture(scope="module")
@@ -22,9 +28,29 @@ def start_joints():
     return ",".join(f"{v:.6f}" for v in q)
 
 
-def _run(procs, lcm_url, out, *extra):
+def _realtime(process):
+    """SCHED_RR for a real-time part (driver, arm), where allowed; as it is otherwise."""
+    try:
+        os.sched_setscheduler(process.proc.pid, os.SCHED_RR, os.sched_param(10))
+    except (AttributeError, PermissionError, OSError):
+        pass
+    return process
+
+
+def _arm_and_driver(procs, lcm_url, start_joints):
+    arm = _realtime(procs.emulator(f"--initial-pose={start_joints}"))
+    driver = _realtime(procs.driver(arm.path, lcm_url, *FAST_GUARD))
+    return arm, driver
+
+
+def _why(diagram, arm, driver):
+    modes = [e for e in arm.events() if e.get("event") == "mode"][-3:]
+    return f"{diagram.stderr[-3:]} arm: {modes} driver: {driver.stderr[-3:]}"
+
+
+def _run(procs, lcm_url, out, *extra, duration=DURATION_S):
     return procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", "run", str(SCENARIO), "--hardware",
-                                     "--mode", "predictive", "--lcm-url", lcm_url, "--duration", str(DURATION_S),
+                                     "--mode", "predictive", "--lcm-url", lcm_url, "--duration", str(duration),
                                      "--output", str(out), "--no-progress", "--no-replay", *extra], "diagram"))
 
 
@@ -34,14 +60,45 @@ def _summary(out):
 
 def test_predictive_mode_runs_legs_on_the_emulated_arm_around_the_synthetic_cylinder(procs, lcm_url, start_joints,
                                                                                      tmp_path):
-    arm = procs.emulator(f"--initial-pose={start_joints}")
-    procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    arm, driver = _arm_and_driver(procs, lcm_url, start_joints)
     out = tmp_path / "hw"
     began = time.monotonic()
     diagram = _run(procs, lcm_url, out)
-    assert diagram.wait(timeout=240) == 0, diagram.stderr[-5:]
+    assert diagram.wait(timeout=240) == 0, _why(diagram, arm, driver)
     summary = _summary(out)
     assert summary["mode"] == "predictive" and summary["station_fault"] is None
     assert summary["collided"] is False and summary["min_clearance_m"] > 0
     assert summary["legs_completed"] >= 1
+    assert summary["perception_hold_s"] == 0.0  # synthetic: the sensor is always live
     assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None  # the arm really moved
+
+
+def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(procs, lcm_url, start_joints,
+                                                                                tmp_path):
+    arm, driver = _arm_and_driver(procs, lcm_url, start_joints)
+    tracker = procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", "obstacle-tracker", str(SCENARIO),
+                                        "--lcm-url", lcm_url, *LCM_SOURCE], "tracker"))
+    assert tracker.next_line(60).startswith("rmini obstacle-tracker: cylinder on RMINI_OBSTACLES at 30 Hz")
+    out = tmp_path / "hw"
+    began = time.monotonic()
+    diagram = _run(procs, lcm_url, out, *LCM_SOURCE)
+    assert diagram.wait(timeout=240) == 0, _why(diagram, arm, driver)
+    summary = _summary(out)
+    assert summary["mode"] == "predictive" and summary["station_fault"] is None
+    assert summary["collided"] is False and summary["min_clearance_m"] > 0
+    assert summary["legs_completed"] >= 1
+    # It held at the start, until the tracker (timed by the diagram's commands) was heard; not after.
+    assert 0 < summary["perception_hold_s"] < 5.0
+    assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None
+
+
+def test_without_a_tracker_the_predictive_planner_holds_and_says_so(procs, lcm_url, start_joints, tmp_path):
+    arm, driver = _arm_and_driver(procs, lcm_url, start_joints)
+    out = tmp_path / "hw"
+    diagram = _run(procs, lcm_url, out, *LCM_SOURCE, duration=6)
+    assert diagram.wait(timeout=180) == 0, _why(diagram, arm, driver)
+    summary = _summary(out)
+    assert summary["station_fault"] is None and summary["collided"] is False
+    assert summary["legs_completed"] == 0 and summary["legs_failed"] == 0  # no leg was even tried
+    assert summary["perception_hold_s"] == pytest.approx(summary["duration_run_s"], abs=0.2)
+    assert any("held" in line and "fresh obstacle measurements" in line for line in diagram.output), diagram.output

@@ -50,6 +50,11 @@ def test_a_minute_of_the_literal_cylinder_with_noisy_late_measurements_has_no_co
     ("perception.latency_s=-0.1", ["perception.latency_s", "must be >= 0"]),
     ("perception.dropout=1.0", ["perception.dropout", "must be in [0, 1)"]),
     ("perception.dropout=-0.2", ["perception.dropout", "must be in [0, 1)"]),
+    ("perception.source=radar", ["perception.source", "unknown source 'radar'", "synthetic, lcm"]),
+    ("perception.channel=''", ["perception.channel", "non-empty LCM channel name"]),
+    ("perception.timeout_s=0", ["perception.timeout_s", "must be a positive time"]),
+    ("perception.timeout_s=-1", ["perception.timeout_s", "must be a positive time"]),
+    ("predictive.reaction_speed_scaling=0", ["predictive.reaction_speed_scaling", "must be in (0, 1]"]),
     ("planning.mode=clairvoyant", ["planning.mode", "unknown mode 'clairvoyant'"]),
     ("predictive.recheck_rate_hz=10", ["predictive.recheck_rate_hz", "at least 50 Hz"]),
     ("predictive.planner=Teleport", ["predictive.planner", "unknown planner 'Teleport'"]),
@@ -58,6 +63,12 @@ def test_bad_predictive_input_is_one_line_naming_the_key(tmp_path, setting, frag
     result = run_rmini("run", SEED, "--set", setting, "--duration", "1", "--output", tmp_path / "run")
     assert_one_line_error(result, *fragments)
     assert not (tmp_path / "run").exists()
+
+
+def test_an_lcm_source_in_simulation_is_one_line_asking_for_hardware(tmp_path):
+    result = run_rmini("run", SEED, "--mode", "predictive", "--set", "perception.source=lcm", "--duration", "1",
+                       "--output", tmp_path / "run")
+    assert_one_line_error(result, "perception.source: lcm needs --hardware")
 
 
 def test_an_unknown_mode_flag_is_one_line_naming_the_key(tmp_path):
