@@ -84,7 +84,10 @@ class PredictiveMode:
 
     def add_to_builder(self, builder, *, scenario, problem, station, obstacles: dict, command_input,
                        position_measured, initial_position, first_target: int, start_path=None,
-                       meshcat=None, measurements_port=None) -> PlanningHandles:
+                       meshcat=None, measurements_port=None, perception_ok_port=None) -> PlanningHandles:
+        """`measurements_port`: a MeasurementSet output to use instead of a sensor of the true
+        obstacle states (an external tracker); `perception_ok_port`: a 1-vector, 0 while that
+        tracker is stale or absent, wired to the planner's `perception_ok` (no leg starts)."""
         spec = scenario.spec
         names = list(obstacles)
         if measurements_port is None:
@@ -105,7 +108,8 @@ class PredictiveMode:
         planner = builder.AddSystem(PredictiveCyclePlanner(
             leg_planner=leg_planner, checker=SpaceTimeChecker(problem.world), targets=cycle_targets(scenario),
             q_initial=np.asarray(initial_position), obstacle_count=len(names),
-            full_velocity_limit=description.velocity_limits, full_acceleration_limit=description.acceleration_limits,
+            full_velocity_limit=description.velocity_limits * spec.predictive.reaction_speed_scaling,
+            full_acceleration_limit=description.acceleration_limits,
             refuges=refuges, latency_model=planning.latency, fixed_latency_s=planning.fixed_latency_s,
             settings=settings, first_target=first_target, start_path=start_path,
             region_planner=region_planner(scenario, leg_planner.planner.settings) if names else None))
@@ -115,6 +119,8 @@ class PredictiveMode:
                                                         period_s=1.0 / spec.output.replay_fps))
             builder.Connect(estimator.GetOutputPort("prediction"), ghosts.GetInputPort("obstacle_prediction"))
         builder.Connect(position_measured, planner.GetInputPort("position_measured"))
+        if perception_ok_port is not None:
+            builder.Connect(perception_ok_port, planner.GetInputPort("perception_ok"))
         follower = builder.AddSystem(CommandFollower())
         builder.Connect(planner.GetOutputPort("command_trajectory"), follower.get_input_port())
         builder.Connect(follower.get_output_port(), command_input)

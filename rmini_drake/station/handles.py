@@ -20,6 +20,8 @@ class StationHandles:
     hardware: True for the physical arm (the run then goes at real time).
     visualizer: the MeshcatVisualizer inside the station, when built with a meshcat.
     meshcat: that Meshcat (the predictive mode draws its predicted obstacles there).
+    lcm: the hardware station's DrakeLcm (its LcmInterfaceSystem pumps it): other LCM
+      systems of the diagram, e.g. an obstacle tracker's subscriber, use it too.
     """
 
     diagram: object
@@ -31,6 +33,7 @@ class StationHandles:
     hardware: bool = False
     visualizer: object | None = None
     meshcat: object | None = None  # what the visualizer draws into (other systems may draw there too)
+    lcm: object | None = None
 
 
 def add_meshcat(builder, scene_graph, meshcat, replay_fps: float):
