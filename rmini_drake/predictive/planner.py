@@ -441,7 +441,10 @@ class PredictiveCyclePlanner(LeafSystem):
         # 1. replan from the stop to the same target (skipped when the conflict is imminent:
         #    the cheap reactions come first then).
         found = None
-        if conflict.time_s - t > settings.urgent_s:
+        # A surprise (an obstacle whose motion is not known yet) skips the search: it could not
+        # be foreseen safe anyway, and the time it takes is charged before the arm moves away.
+        surprised = s.origin_q is not None and self._surprised(t, prediction, stop.stop_q)
+        if conflict.time_s - t > settings.urgent_s and not surprised:
             found = self._search(stop.stop_q, t, stop.stop_time_s, s.next_target, prediction, prefix_motion)
             kind = "replan" if found is not None else None
         # 2. stop there, if staying is predicted safe.
@@ -449,7 +452,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 and self._checker.first_conflict(hold, prediction, settings.react_margin_m) is None:
             kind = "stop"
         retreat = None
-        if kind is None and s.origin_q is not None and self._surprised(t, prediction, stop.stop_q):
+        if kind is None and surprised:
             # An obstacle whose motion is not known yet (nothing can be foreseen a reaction
             # horizon ahead): no ranking of options means anything, so go back to where the
             # arm was parked when this leg began, unless it is already heading there.
