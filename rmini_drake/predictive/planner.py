@@ -393,7 +393,10 @@ class PredictiveCyclePlanner(LeafSystem):
                 delay += settings.wait_step_s
         return best
 
-    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw):
+    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw, *,
+                    parked_start: bool = True):
+        """parked_start: the leg leaves from where the arm was parked (it becomes the leg's
+        origin, the first refuge); a replan leaves from a stop mid-way and keeps the old origin."""
         segments = prefix + [TimedSegment(prefix[-1].t1, start, None, candidate.motion.qs[0])] \
             + _shift(candidate.segments, start)
         record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=True,
@@ -401,7 +404,7 @@ class PredictiveCyclePlanner(LeafSystem):
                            waypoints=candidate.waypoints, **record_kw)
         stopped = s.time_stopped_s + (start - s.stopped_since_s if s.stopped_since_s is not None else 0.0)
         return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=True,
-                                   origin_q=candidate.motion.qs[0].copy(),
+                                   origin_q=candidate.motion.qs[0].copy() if parked_start else s.origin_q,
                                    leg_end_s=start + candidate.duration_s, log=s.log + (record,),
                                    stopped_since_s=None, time_stopped_s=stopped)
 
@@ -457,14 +460,16 @@ class PredictiveCyclePlanner(LeafSystem):
             # horizon ahead): no ranking of options means anything, so go back to where the
             # arm was parked when this leg began, unless it is already heading there.
             # Or on to the leg's target, when that is sooner (the leg is nearly done).
+            # Once there (or on the way), a conflict there is ranked like any other (below).
             retreat = straight_segments([stop.stop_q, s.origin_q], stop.stop_time_s, self._full_v, self._brake_a)
             heading_back = np.allclose(old.final_position, s.origin_q)  # on the way there, or there already
             finishing = s.leg_active and s.leg_end_s - t <= retreat[-1].t1 - t
-            if heading_back or finishing:
+            if finishing:
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
                 return None
-            kind = "unsafe_retreat"
+            kind = None if heading_back else "unsafe_retreat"
+            retreat = None if heading_back else retreat
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q)
             kind = "retreat" if safe else "unsafe_retreat"
@@ -525,7 +530,8 @@ class PredictiveCyclePlanner(LeafSystem):
             self.metrics.replans += 1
             candidate, _, arrival = found
             start = arrival - candidate.duration_s
-            return self._commit_leg(t, s, prefix, candidate, start, dict(kw, reason="replanned"))
+            return self._commit_leg(t, s, prefix, candidate, start, dict(kw, reason="replanned"),
+                                    parked_start=s.origin_q is None)
         stopped_since = stop.stop_time_s if s.stopped_since_s is None else s.stopped_since_s
         if kind in ("retreat", "unsafe_retreat"):
             self.metrics.retreats += 1
