@@ -73,6 +73,7 @@ class ModeMetrics:
 
     recheck_walls: list = field(default_factory=list)
     replan_walls: list = field(default_factory=list)
+    reaction_walls: list = field(default_factory=list)  # the reactions among them
     events: list = field(default_factory=list)  # (t, kind, detail)
     wall_total_s: float = 0.0
     replans: int = 0
@@ -221,7 +222,15 @@ class PredictiveCyclePlanner(LeafSystem):
     def _latency(self, wall: float) -> float:
         return self._fixed_latency if self._latency_model == "fixed" else wall
 
+    def _reaction_guess(self) -> float:
+        """What a reaction assumes it will take: the slowest of the recent reactions, with room."""
+        if self._latency_model == "fixed":
+            return self._fixed_latency
+        recent = self.metrics.reaction_walls[-20:]
+        return max(0.02, 1.2 * max(recent)) if recent else 0.1
+
     def _guess(self, walls: list) -> float:
+        """The latency a decision assumes before it is made (a short guess costs a retry)."""
         if self._latency_model == "fixed":
             return self._fixed_latency
         # A guess that proves short only costs a retry next tick, so the typical wall time
@@ -432,7 +441,7 @@ class PredictiveCyclePlanner(LeafSystem):
     # -- reactions -----------------------------------------------------------------------
     def _react(self, t: float, s: PredictiveState, prediction, began: float, conflict) -> PredictiveState | None:
         settings = self._settings
-        guess = self._guess(self.metrics.replan_walls)
+        guess = self._reaction_guess()
         t_eff = t + guess
         old = s.command
         stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
@@ -513,14 +522,20 @@ class PredictiveCyclePlanner(LeafSystem):
                     return None
         wall = time.perf_counter() - began
         self.metrics.replan_walls.append(wall)
+        self.metrics.reaction_walls.append(wall)
         latency = self._latency(wall)
         if latency > guess + 1e-9:
             # Took longer than assumed: the plan's start state is stale. Brake from where the
-            # arm will really be, and decide again from rest.
+            # arm will really be; a retreat still goes to the refuge it chose (re-timed from
+            # there: no search), anything else decides again from rest.
             t_eff = t + latency
             stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
             prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
-            kind, found, retreat = "late_stop", None, None
+            if kind in ("retreat", "unsafe_retreat") and retreat:
+                retreat = straight_segments([stop.stop_q, retreat[-1].q_hold], stop.stop_time_s, self._full_v,
+                                            self._brake_a)
+            else:
+                kind, found, retreat = "late_stop", None, None
         self.metrics.events.append((t, kind, f"predicted conflict at t = {conflict.time_s:.2f} s with obstacle "
                                     f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm)"))
         centres, _ = prediction.at([t])
@@ -537,6 +552,9 @@ class PredictiveCyclePlanner(LeafSystem):
             self.metrics.retreats += 1
             self.metrics.unsafe_fallbacks += kind == "unsafe_retreat"
             segments = prefix + retreat
+            # A retreat runs to its refuge: braking it at every tick to choose again would keep
+            # the arm where the danger is (it is still re-checked; what follows starts there).
+            self._quiet_until = segments[-1].t1
             return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=False,
                                        retry_at_s=segments[-1].t1, stopped_since_s=stopped_since)
         self.metrics.stops += 1
