@@ -7,8 +7,9 @@
 The wiring is the guarantee that the planner knows obstacles only through measurements:
 the true obstacle states are connected to the ObstacleSensor and to nothing else of this
 mode (the collision monitor, which scores the run, sees them too). On the hardware path a
-tracker may deliver the measurements instead (`measurements_port`), and the estimator and
-planner cannot tell the difference.
+tracker may deliver the measurements instead (`measurements_port`, `perception.source: lcm`:
+LcmObstacleMeasurements, wired by the diagram builder), and the estimator and planner cannot
+tell the difference; its `tracker_ok` (`perception_ok_port`) holds the planner while stale.
 """
 
 from __future__ import annotations
