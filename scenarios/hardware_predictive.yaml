@@ -37,6 +37,9 @@ predictive:
   # keeps the diagram's ticks short (a tick longer than the driver's 100 ms command expiry
   # stops the arm, and the catch-up after it can exceed the jump threshold).
   max_wait_s: 1.0
+  # Still, a tick can outlast the expiry on a loaded machine: when the arm is this far behind
+  # the command, hold where it is (the driver latches at 0.3 rad).
+  max_tracking_error_rad: 0.2
 perception:
   source: synthetic
   channel: RMINI_OBSTACLES

@@ -65,6 +65,11 @@ class PredictiveSettings:
     retry_delay_s: float = 0.1
     refuge_count: int = 24
     brake_acceleration_fraction: float = 0.9  # of the model's full acceleration limits
+    # The arm farther than this behind the command (0: never checked): hold where it is. On
+    # the arm a tick longer than the driver's command expiry stops it while the diagram's
+    # clock catches up and the command runs on; the hold keeps the gap under the driver's jump
+    # threshold (0.3 rad), which would otherwise latch.
+    max_tracking_error_rad: float = 0.0
 
 
 @dataclass
@@ -80,6 +85,7 @@ class ModeMetrics:
     stops: int = 0
     unsafe_fallbacks: int = 0
     perception_hold_s: float = 0.0  # time a leg start waited for perception_ok
+    tracking_stops: int = 0  # holds where the arm was, when it fell max_tracking_error_rad behind
     perception_holding: bool = False
 
     def __deepcopy__(self, memo):
@@ -235,6 +241,18 @@ class PredictiveCyclePlanner(LeafSystem):
         s = self.cycle_state(context)
         prediction = self._prediction.Eval(context)
         settings = self._settings
+        if settings.max_tracking_error_rad > 0:
+            measured = np.asarray(self._measured.Eval(context), dtype=float)
+            error = float(np.max(np.abs(s.command.value(t) - measured)))
+            if error > settings.max_tracking_error_rad:
+                self.metrics.tracking_stops += 1
+                self.metrics.events.append((t, "tracking_stop", f"the arm is {error:.2f} rad from the command: "
+                                            "holding where it is"))
+                state.get_mutable_abstract_state(self._state).set_value(dataclasses.replace(
+                    s, command=JointCommandTrajectory.hold(measured, t), leg_active=False,
+                    retry_at_s=t + settings.retry_delay_s,
+                    stopped_since_s=t if s.stopped_since_s is None else s.stopped_since_s))
+                return
         conflict = self._recheck(t, s.command, prediction)
         self.metrics.recheck_walls.append(time.perf_counter() - began)
         new = None

@@ -256,7 +256,7 @@ def _validate_perception(source: str, spec: Scenario) -> None:
                       f"must be at least 50 Hz (how often the committed command is re-checked), "
                       f"got {q.recheck_rate_hz}")
     for field_name in ("max_wait_s", "accept_margin_m", "react_margin_m", "min_speed_bound_mps",
-                       "min_accel_bound_mps2"):
+                       "min_accel_bound_mps2", "max_tracking_error_rad"):
         value = getattr(q, field_name)
         if not (np.isfinite(value) and value >= 0):
             raise located(source, f"predictive.{field_name}", f"must be >= 0, got {value}")

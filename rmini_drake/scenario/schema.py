@@ -134,6 +134,9 @@ class PredictiveSpec:
     # at the full limits outruns the measured pose (joint lag + LCM/serial latency) by more than
     # the driver's 0.3 rad jump threshold, which then latches: scenarios/hardware_predictive.yaml uses 0.5.
     reaction_speed_scaling: float = 1.0
+    # The arm farther than this behind the command [rad] (0: not checked): the planner holds where
+    # it is (on the arm, after a diagram stall; below the driver's 0.3 rad jump threshold).
+    max_tracking_error_rad: float = 0.0
 
 
 @dataclass

@@ -67,6 +67,7 @@ class RunSummary:
     replan_latency_p95_s: float | None = None  # leg starts and reactions (paper mode: its leg planning)
     mode_compute_share: float | None = None  # the mode's wall time / simulated time
     perception_hold_s: float = 0.0  # predictive mode: time legs waited for fresh measurements (tracker)
+    tracking_stops: int = 0  # predictive mode: holds where the arm was, when it fell behind the command
 
     def paragraph(self) -> str:
         outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s "
@@ -252,7 +253,7 @@ def _mode_figures(sim: SimulationDiagram, context, planning_walls, run_s: float,
                        recheck_latency_p95_s=_p95(metrics.recheck_walls),
                        replan_latency_p95_s=_p95(metrics.replan_walls),
                        mode_compute_share=metrics.wall_total_s / run_s if run_s > 0 else None,
-                       perception_hold_s=metrics.perception_hold_s)
+                       perception_hold_s=metrics.perception_hold_s, tracking_stops=metrics.tracking_stops)
     return figures
 
 

@@ -89,6 +89,10 @@ def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(
     assert summary["legs_completed"] >= 1
     # It held at the start, until the tracker (timed by the diagram's commands) was heard; not after.
     assert 0 < summary["perception_hold_s"] < 5.0
+    # What the planner knew of the cylinder when it planned came from the tracker's messages.
+    legs = json.loads((out / "legs.json").read_text())
+    known = [leg["snapshot"][0] for leg in legs if leg["requested_at_s"] > 6.0 and leg["snapshot"][0] is not None]
+    assert known and all(0.2 < centre[0] < 1.8 and abs(centre[1]) < 0.1 for centre in known), legs
     assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None
 
 

@@ -95,6 +95,30 @@ def test_while_perception_is_not_ok_no_leg_starts_and_the_hold_is_reported(setti
     assert [e[1] for e in dut.metrics.events][:2] == ["perception_hold", "perception_live"]
 
 
+def test_an_arm_that_does_not_follow_is_held_where_it_is_before_the_drivers_jump_threshold(setting):
+    import dataclasses
+
+    from pydrake.systems.framework import EventStatus
+    scenario, problem = setting
+    dut = _dut(setting)
+    dut._settings = dataclasses.replace(dut._settings, max_tracking_error_rad=0.2)
+    context = dut.CreateDefaultContext()
+    dut.GetInputPort("position_measured").FixValue(context, problem.start_q)  # the arm does not move
+    dut.GetInputPort("obstacle_prediction").FixValue(context, ScenePrediction.nothing_seen(1))
+    gaps = []
+
+    def monitor(root_context):
+        command = dut.GetOutputPort("command_trajectory").Eval(root_context)
+        gaps.append(float(np.max(np.abs(command.value(root_context.get_time()) - problem.start_q))))
+        return EventStatus.Succeeded()
+    simulator = Simulator(dut, context)
+    simulator.set_monitor(monitor)
+    simulator.AdvanceTo(3.0)
+    assert dut.metrics.tracking_stops >= 1 and dut.metrics.events[0][1] == "tracking_stop"
+    step = float(np.max(dut._legs.velocity_limit)) * dut._settings.recheck_period_s
+    assert 0.2 < max(gaps) <= 0.2 + step + 1e-6  # never as far as the driver's 0.3 rad
+
+
 def test_a_leg_keeps_clear_of_an_obstacle_predicted_to_stand_on_the_direct_path(setting):
     dut = _dut(setting)
     blocker = _still([0.45, 0.0, 0.5])  # the cylinder parked where the direct crossing goes
