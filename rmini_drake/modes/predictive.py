@@ -7,8 +7,9 @@
 The wiring is the guarantee that the planner knows obstacles only through measurements:
 the true obstacle states are connected to the ObstacleSensor and to nothing else of this
 mode (the collision monitor, which scores the run, sees them too). On the hardware path a
-tracker may deliver the measurements instead (`measurements_port`), and the estimator and
-planner cannot tell the difference.
+tracker may deliver the measurements instead (`measurements_port`, `perception.source: lcm`:
+LcmObstacleMeasurements, wired by the diagram builder), and the estimator and planner cannot
+tell the difference; its `tracker_ok` (`perception_ok_port`) holds the planner while stale.
 """
 
 from __future__ import annotations
@@ -50,7 +51,8 @@ def predictive_settings(spec) -> PredictiveSettings:
     p = spec.predictive
     return PredictiveSettings(recheck_period_s=1.0 / p.recheck_rate_hz, hold_horizon_s=p.hold_horizon_s,
                               max_wait_s=p.max_wait_s, accept_margin_m=p.accept_margin_m,
-                              react_margin_m=p.react_margin_m, retry_delay_s=spec.planning.retry_delay_s)
+                              react_margin_m=p.react_margin_m, retry_delay_s=spec.planning.retry_delay_s,
+                              max_tracking_error_rad=p.max_tracking_error_rad)
 
 
 def region_planner(scenario, settings) -> MotionPlanner:
