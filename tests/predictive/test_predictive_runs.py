@@ -5,6 +5,7 @@ import json
 import pytest
 from helpers import REPO, assert_one_line_error, run_rmini
 
+from rmini_drake.planning import motion_planner
 from rmini_drake.predictive.estimator import ObstacleEstimator
 from rmini_drake.predictive.planner import PredictiveCyclePlanner
 from rmini_drake.predictive.sensor import ObstacleSensor
@@ -17,7 +18,8 @@ SEED = REPO / "scenarios" / "seed_dynamic_50.yaml"
 
 def test_the_predictive_planner_learns_of_obstacles_only_through_the_sensor():
     scenario = load_scenario(SEED, overrides={"planning.mode": "predictive", "output.replay": False})
-    built = build(scenario, seed=0, meshcat=None, hardware=False, realtime_rate=0.0)
+    # OMPL takes one seed per process (motion_planner.seed_ompl): reuse whatever seeded it already.
+    built = build(scenario, seed=motion_planner._seeded_with or 0, meshcat=None, hardware=False, realtime_rate=0.0)
     connections = built.sim.diagram.connection_map()
     sources = {}
     for (system, _), (source, _) in connections.items():
