@@ -47,7 +47,7 @@ from rmini_drake.predictive.spacetime import SampledMotion, SpaceTimeChecker
 from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
-REGION_ATTEMPTS = 3  # routes around the sweep planned per (start, target, sweep); the quickest is kept
+REGION_ATTEMPTS = 2  # routes around the sweep planned per (start, target, sweep); the quickest is kept
 
 
 @dataclass(frozen=True)
@@ -57,6 +57,7 @@ class PredictiveSettings:
     react_horizon_s: float = 1.0  # predicted conflicts closer than this in time are reacted to now
     fallback_bucket_s: float = 0.25  # when nothing is safe, clear-until times this close count as equal
     keep_cooldown_s: float = 0.1  # after "keep the current command", re-rank no sooner than this
+    search_budget_s: float = 0.05  # wall time the start-delay search of one candidate path may take
     urgent_s: float = 0.4  # a conflict closer than this skips replanning: brake, stop or retreat at once
     max_wait_s: float = 3.0  # latest start delay a leg may choose
     wait_step_s: float = 0.1
@@ -350,7 +351,7 @@ class PredictiveCyclePlanner(LeafSystem):
             candidate = self._timed(result.path, result, toppra=False) if result.solved else None
             if candidate is not None:
                 yield candidate
-        if not self._found_direct:  # the route around the whole sweep only when nothing direct fits
+        if not self._found_direct and self._allow_region:  # around the whole sweep: when nothing direct fits
             region = self._region_candidate(q_start, target, prediction)
             if region is not None:
                 yield region
@@ -386,10 +387,15 @@ class PredictiveCyclePlanner(LeafSystem):
         self.last_search_failure = None
         full, prediction = prediction, prediction.capped(settings.react_horizon_s)
         self._found_direct = False
+        # The simulation waits for this search (and charges it as latency): it stops at its
+        # budget with what it has; the route around the whole sweep is planned only from rest
+        # at a parked pose (not inside a reaction), where waiting for it is safe.
+        self._allow_region = prefix_motion is None
         for candidate in self._candidates(q_start, target_index, full, t_ready):
             cache, order = {}, []
             delay = 0.0
-            while delay <= settings.max_wait_s + 1e-9:
+            deadline = time.perf_counter() + settings.search_budget_s  # per candidate, after planning it
+            while delay <= settings.max_wait_s + 1e-9 and time.perf_counter() < deadline:
                 start = t_ready + delay
                 if best is not None and start + candidate.duration_s >= best[2]:
                     break
