@@ -40,7 +40,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
+from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment
 from rmini_drake.predictive.prediction import ScenePrediction
 from rmini_drake.predictive.reactions import brake, straight_segments
 from rmini_drake.predictive.spacetime import SampledMotion, SpaceTimeChecker
@@ -85,7 +85,6 @@ class ModeMetrics:
     replans: int = 0
     retreats: int = 0
     stops: int = 0
-    unsafe_fallbacks: int = 0
     perception_hold_s: float = 0.0  # time a leg start waited for perception_ok
     tracking_stops: int = 0  # holds where the arm was, when it fell max_tracking_error_rad behind
     perception_holding: bool = False
@@ -106,7 +105,6 @@ class PredictiveState:
     log: tuple = ()
     stopped_since_s: float | None = None  # at rest and waiting since (None: moving or leg running)
     origin_q: np.ndarray | None = None  # where the current leg started: the first refuge to go back to
-    time_stopped_s: float = 0.0
 
     def __deepcopy__(self, memo):
         return self
@@ -120,15 +118,6 @@ class _Candidate:
     path_length_rad: float
     waypoints: int
     reason: str
-
-
-def _time_or_none(path, t0, plant, velocity_limit, acceleration_limit, world):
-    """Toppra timing of a path, or None where Toppra finds none (a degenerate segment)."""
-    try:
-        return time_leg(np.asarray(path), t0, plant=plant, velocity_limit=velocity_limit,
-                        acceleration_limit=acceleration_limit, world=world)
-    except RuntimeError:
-        return None
 
 
 def _shift(segments, dt):
@@ -326,8 +315,12 @@ class PredictiveCyclePlanner(LeafSystem):
     def _timed(self, path, result, *, toppra: bool) -> _Candidate | None:
         """The leg timed from t = 0: Toppra through a spline (cached legs), or straight
         rest-to-rest segments (legs planned on the spot: exact and ~100x cheaper)."""
-        timing = _time_or_none(path, 0.0, self._legs.plant, self._legs.velocity_limit,
-                               self._legs.acceleration_limit, self._legs.planner.world) if toppra else None
+        timing = None
+        if toppra:
+            try:
+                timing = self._legs.time_path(path, 0.0)
+            except RuntimeError:  # Toppra found no parameterisation (a degenerate segment)
+                timing = None
         if timing is not None:
             segments, duration = timing.trajectory, timing.duration_s
         else:  # also where Toppra finds no parameterisation
@@ -435,11 +428,10 @@ class PredictiveCyclePlanner(LeafSystem):
         record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=True,
                            duration_s=candidate.duration_s, path_length_rad=candidate.path_length_rad,
                            waypoints=candidate.waypoints, **record_kw)
-        stopped = s.time_stopped_s + (start - s.stopped_since_s if s.stopped_since_s is not None else 0.0)
         return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=True,
                                    origin_q=candidate.motion.qs[0].copy() if parked_start else s.origin_q,
                                    leg_end_s=start + candidate.duration_s, log=s.log + (record,),
-                                   stopped_since_s=None, time_stopped_s=stopped)
+                                   stopped_since_s=None)
 
     def _start_leg(self, t: float, s: PredictiveState, prediction, began: float) -> PredictiveState:
         q_hold = s.command.final_position
@@ -574,7 +566,6 @@ class PredictiveCyclePlanner(LeafSystem):
         stopped_since = stop.stop_time_s if s.stopped_since_s is None else s.stopped_since_s
         if kind in ("retreat", "unsafe_retreat"):
             self.metrics.retreats += 1
-            self.metrics.unsafe_fallbacks += kind == "unsafe_retreat"
             segments = prefix + retreat
             # A retreat runs to its refuge: braking it at every tick to choose again would keep
             # the arm where the danger is (it is still re-checked; what follows starts there).
@@ -582,7 +573,6 @@ class PredictiveCyclePlanner(LeafSystem):
             return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=False,
                                        retry_at_s=segments[-1].t1, stopped_since_s=stopped_since)
         self.metrics.stops += 1
-        self.metrics.unsafe_fallbacks += kind == "unsafe_stop"
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
 
