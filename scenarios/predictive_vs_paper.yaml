@@ -10,7 +10,7 @@ name: predictive_vs_paper
 iterations: 10
 first_seed: 1
 workers: 2
-random_obstacle_phase: true
+random_obstacle_phase: false
 rows:
   - label: paper 0.5v 0.6Hz
     scenario: seed_dynamic_50.yaml

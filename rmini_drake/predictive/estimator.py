@@ -13,10 +13,22 @@ that does not repeat gets none). A measurement that the periodic model did not f
 new motion finds it again: a script that changes is not "foreseen".
 
 The speed and acceleration bounds of the constant-velocity radius are learnt too: 1.25 x
-the fastest filtered speed and 1.5 x the hardest mean acceleration (over 0.5 s) seen so
-far, never below a floor, and the acceleration at least v^2 / 0.7 m (what is fast can turn
-fast); a fast or jerky obstacle widens its own prediction, and an
-obstacle that starts moving is caught by the filter's velocity within a few samples.
+the fastest speed and 1.5 x the hardest mean acceleration (over 1 s) seen in the last
+`BOUND_WINDOW_S`, never below a floor, and the acceleration at least v^2 / 0.7 m (what is
+fast can turn fast); a fast or jerky obstacle widens its own prediction, one that has
+been calm for a while narrows it again, and an obstacle that starts moving is caught by
+the filter's velocity within a few samples.
+
+Two constant-velocity filters run side by side: a manoeuvre filter (process noise
+`accel_spectral_density`: it follows turns with little lag, but its velocity averages few
+samples) and a smooth filter (`smooth_accel_spectral_density`: a velocity known ~3x
+better while the motion is steady). The prediction uses the smooth one while its
+innovations stay consistent with its own covariance (their normalised squares, averaged
+over ~6 samples, below `SMOOTH_NIS_LIMIT`); once they are not (a turn, a start, a stop) it
+is re-seeded from the manoeuvre filter and the manoeuvre filter is used until the smooth
+one has been consistent again for `SMOOTH_SETTLE_SAMPLES` samples. A parked post's
+velocity is then known to ~5 cm/s instead of ~14 cm/s, which is what lets an arm work
+next to it.
 """
 
 from __future__ import annotations
@@ -50,12 +62,19 @@ SPEED_WINDOW_S = 0.25
 # acceleration bound is at least v^2 / TURN_LENGTH_M (until it has shown its own, larger one).
 TURN_LENGTH_M = 0.7
 ACCEL_WINDOW_S = 1.0
+BOUND_WINDOW_S = 10.0  # the learnt speed and acceleration bounds forget what is older than this
+# Smooth filter consistency: exponentially weighted mean of the per-axis normalised
+# innovation squared (weight 1/6 per sample); above this the motion is manoeuvring.
+SMOOTH_NIS_WEIGHT = 1.0 / 6.0
+SMOOTH_NIS_LIMIT = 2.5
+SMOOTH_SETTLE_SAMPLES = 10
 
 
 @dataclass(frozen=True)
 class EstimatorSpec:
     noise_std_m: float = 0.0  # the sensor's per-axis noise (the cell knows its tracker)
-    accel_spectral_density: float = 0.5  # Kalman process noise, (m/s^2)^2 / Hz
+    accel_spectral_density: float = 0.5  # manoeuvre filter's process noise, (m/s^2)^2 / Hz
+    smooth_accel_spectral_density: float = 0.02  # smooth filter's (used while its innovations are consistent)
     # Floors of the learnt speed and acceleration bounds (the bounds are 1.25 x the fastest
     # speed and 1.5 x the hardest acceleration seen so far, never less than these).
     min_speed_bound_mps: float = 0.2
@@ -75,8 +94,17 @@ class Track:
     P: np.ndarray = field(default_factory=lambda: np.eye(6))
     history_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     history_z: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    fastest_mps: float = 0.0
-    hardest_mps2: float = 0.0  # largest mean acceleration seen (second difference over ACCEL_WINDOW_S)
+    # Per history sample: the speed and the mean acceleration measured at it (nan: too
+    # early); the bounds are the largest of these within BOUND_WINDOW_S.
+    history_speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    history_accel: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    fastest_mps: float = 0.0  # within BOUND_WINDOW_S
+    hardest_mps2: float = 0.0  # within BOUND_WINDOW_S (second difference over ACCEL_WINDOW_S)
+    # The smooth filter, its consistency (EW mean of NIS per axis) and how many samples in a row it has been consistent.
+    xs: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    Ps: np.ndarray = field(default_factory=lambda: np.eye(6))
+    smooth_nis: float = 1.0
+    smooth_consistent: int = 0
     periodic: PeriodicModel | None = None
     periodic_misses: int = 0  # consecutive measurements outside the periodic model's bound
     last_fit_s: float = -np.inf
@@ -103,17 +131,24 @@ def _position_at(times, positions, t):
     return np.array([np.interp(t, times, positions[:, k]) for k in range(3)])
 
 
-def _motion_bounds(times, positions, fastest, hardest):
-    """The fastest speed and hardest acceleration seen, from position differences over windows."""
+def _motion_sample(times, positions) -> tuple[float, float]:
+    """The speed and mean acceleration at the newest sample, from position differences over
+    windows (nan while the history is shorter than the window)."""
     t = times[-1]
+    speed = accel = np.nan
     if t - times[0] >= SPEED_WINDOW_S:
-        speed = np.linalg.norm(positions[-1] - _position_at(times, positions, t - SPEED_WINDOW_S)) / SPEED_WINDOW_S
-        fastest = max(fastest, float(speed))
+        speed = float(np.linalg.norm(positions[-1] - _position_at(times, positions, t - SPEED_WINDOW_S))
+                      / SPEED_WINDOW_S)
     if t - times[0] >= 2 * ACCEL_WINDOW_S:
         a = (positions[-1] - 2 * _position_at(times, positions, t - ACCEL_WINDOW_S)
              + _position_at(times, positions, t - 2 * ACCEL_WINDOW_S)) / ACCEL_WINDOW_S ** 2
-        hardest = max(hardest, float(np.linalg.norm(a)))
-    return fastest, hardest
+        accel = float(np.linalg.norm(a))
+    return speed, accel
+
+
+def _recent_max(times, values, t) -> float:
+    recent = values[(times > t - BOUND_WINDOW_S) & np.isfinite(values)]
+    return float(np.max(recent)) if len(recent) else 0.0
 
 
 def _kalman_predict(x, P, dt, q):
@@ -125,12 +160,15 @@ def _kalman_predict(x, P, dt, q):
 
 
 def _kalman_update(x, P, z, r):
+    """The updated state and covariance, and the innovation's normalised square per axis."""
     H = np.hstack([np.eye(3), np.zeros((3, 3))])
     S = H @ P @ H.T + r * np.eye(3)
-    K = P @ H.T @ np.linalg.inv(S)
-    x = x + K @ (z - H @ x)
+    S_inv = np.linalg.inv(S)
+    K = P @ H.T @ S_inv
+    innovation = z - H @ x
+    x = x + K @ innovation
     P = (np.eye(6) - K @ H) @ P
-    return x, 0.5 * (P + P.T)
+    return x, 0.5 * (P + P.T), float(innovation @ S_inv @ innovation) / 3.0
 
 
 def fit_period(times: np.ndarray, positions: np.ndarray, noise_std_m: float) -> PeriodicModel | None:
@@ -218,10 +256,17 @@ class TrackEstimator:
         if not track.seen:
             P = np.diag([self._r] * 3 + [4.0] * 3)
             x = np.concatenate([z, np.zeros(3)])
+            xs, Ps, nis, consistent = x, P, 1.0, 0
         else:
             dt = max(sample_time_s - track.t, 0.0)
             x, P = _kalman_predict(track.x, track.P, dt, self.spec.accel_spectral_density)
-            x, P = _kalman_update(x, P, z, self._r)
+            x, P, _ = _kalman_update(x, P, z, self._r)
+            xs, Ps = _kalman_predict(track.xs, track.Ps, dt, self.spec.smooth_accel_spectral_density)
+            xs, Ps, sample_nis = _kalman_update(xs, Ps, z, self._r)
+            nis = (1.0 - SMOOTH_NIS_WEIGHT) * track.smooth_nis + SMOOTH_NIS_WEIGHT * sample_nis
+            consistent = track.smooth_consistent + 1
+            if nis > SMOOTH_NIS_LIMIT:  # manoeuvring: the smooth filter lags; re-seed it from the other
+                xs, Ps, nis, consistent = x, P, 1.0, 0
         periodic, misses = track.periodic, 0
         if periodic is not None:
             centre, radius = self._periodic_bound(periodic, sample_time_s)
@@ -232,9 +277,15 @@ class TrackEstimator:
         keep = track.history_t > sample_time_s - HISTORY_S
         history_t = np.append(track.history_t[keep], sample_time_s)
         history_z = np.vstack([track.history_z[keep], z])
-        fastest, hardest = _motion_bounds(history_t, history_z, track.fastest_mps, track.hardest_mps2)
+        speed, accel = _motion_sample(history_t, history_z)
+        history_speed = np.append(track.history_speed[keep], speed)
+        history_accel = np.append(track.history_accel[keep], accel)
         track = replace(track, seen=True, t=sample_time_s, x=x, P=P, history_t=history_t, history_z=history_z,
-                        fastest_mps=fastest, hardest_mps2=hardest, periodic=periodic, periodic_misses=misses)
+                        history_speed=history_speed, history_accel=history_accel,
+                        fastest_mps=_recent_max(history_t, history_speed, sample_time_s),
+                        hardest_mps2=_recent_max(history_t, history_accel, sample_time_s),
+                        periodic=periodic, periodic_misses=misses,
+                        xs=xs, Ps=Ps, smooth_nis=nis, smooth_consistent=consistent)
         if self.spec.periodic and sample_time_s - track.last_fit_s >= REFIT_PERIOD_S:
             model = fit_period(history_t, history_z, self.spec.noise_std_m)
             track = replace(track, periodic=model if (model is not None or periodic is None) else None,
@@ -255,13 +306,14 @@ class TrackEstimator:
         spec = self.spec
         if not track.seen:
             return ScenePrediction.nothing_seen(index + 1).obstacles[index]
-        position_std = float(np.sqrt(np.max(np.diag(track.P)[:3])))
+        x, P = (track.xs, track.Ps) if track.smooth_consistent >= SMOOTH_SETTLE_SAMPLES else (track.x, track.P)
+        position_std = float(np.sqrt(np.max(np.diag(P)[:3])))
         # The filter's own speed counts from the first samples on (the windowed one needs 0.25 s).
-        speed_bound = 1.25 * max(track.fastest_mps, float(np.linalg.norm(track.x[3:])), spec.min_speed_bound_mps / 1.25)
-        velocity_std = float(np.sqrt(np.max(np.diag(track.P)[3:])))
+        speed_bound = 1.25 * max(track.fastest_mps, float(np.linalg.norm(x[3:])), spec.min_speed_bound_mps / 1.25)
+        velocity_std = float(np.sqrt(np.max(np.diag(P)[3:])))
         return ObstaclePrediction(
-            obstacle=index, present=True, made_at_s=track.t, position=track.x[:3].copy(),
-            velocity=track.x[3:].copy(), position_std_m=position_std, velocity_std_mps=velocity_std,
+            obstacle=index, present=True, made_at_s=track.t, position=x[:3].copy(),
+            velocity=x[3:].copy(), position_std_m=position_std, velocity_std_mps=velocity_std,
             speed_bound_mps=speed_bound,
             accel_bound_mps2=max(spec.min_accel_bound_mps2, 1.5 * track.hardest_mps2, speed_bound ** 2 / TURN_LENGTH_M),
             base_radius_m=spec.confidence * position_std, confidence=spec.confidence,

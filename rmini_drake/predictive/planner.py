@@ -344,10 +344,58 @@ class PredictiveCyclePlanner(LeafSystem):
             candidate = self._timed(result.path, result, toppra=False) if result.solved else None
             if candidate is not None:
                 yield candidate
+        if not self._found_direct and self._allow_region:  # around the inflated occupancy: when nothing direct fits
+            inflated = self._inflated_candidate(q_start, target, prediction, t_ready)
+            if inflated is not None:
+                yield inflated
         if not self._found_direct and self._allow_region:  # around the whole sweep: when nothing direct fits
             region = self._region_candidate(q_start, target, prediction)
             if region is not None:
                 yield region
+
+    def _inflated_candidate(self, q_start, target, prediction, t_ready: float):
+        """A route around each obstacle's predicted place at t_ready grown by what the leg must
+        keep from it: the largest (capped) radius over the reaction horizon plus accept_margin.
+        The snapshot route hugs the bare shape, so next to a slow or parked obstacle whose
+        radius is a few centimetres or more it never passes the space-time check; this one
+        is planned on the region planner's world, the obstacle's ghosts placed around its
+        centre (the centre, 8 around it horizontally and 2 above/below, at the grown radius:
+        their union approximates the grown shape). Cached per start, target and placement."""
+        if self._region_planner is None:
+            return None
+        settings = self._settings
+        resolution, _ = self._legs.planner.resolve_goal(target, q_start)
+        if resolution.q is None:
+            return None
+        capped = prediction.capped(settings.react_horizon_s)
+        times = t_ready + np.linspace(0.0, settings.react_horizon_s, 5)
+        centres, radii = capped.at(times)
+        margin = self._region_planner.world.settings.margin
+        # Near the leg's ends the lead time (and so the radius) is small, and the ends only
+        # need their own clearance: the growth stops short of them.
+        ends = np.minimum(self._checker.distances(q_start, centres[0]), self._checker.distances(resolution.q, centres[0]))
+        ghosts = []
+        for j in range(len(prediction.obstacles)):
+            c = centres[0][j]
+            points = []
+            if c is not None and np.isfinite(radii[0, j]):
+                # Grown a little more than needed: the union of shifted copies dips between them.
+                grow = min(1.15 * float(np.max(radii[:, j])) + settings.accept_margin_m, 5.0) - margin
+                grow = max(0.0, min(grow, float(ends[j]) - margin - 0.005))
+                angles = np.arange(8) * np.pi / 4
+                ring = [c + grow * np.array([np.cos(a), np.sin(a), 0.0]) for a in angles]
+                points = [c] + ring + [c + [0.0, 0.0, grow], c - [0.0, 0.0, grow]]
+            ghosts += points + [None] * (self._region_planner.ghosts_per_obstacle - len(points))
+        if all(g is None for g in ghosts):
+            return None
+        key = ("inflated", tuple(np.round(q_start, 3)), str(target),
+               tuple(None if g is None else tuple(np.round(g / 0.04).astype(int)) for g in ghosts))
+        if key not in self._region_cache:
+            result = self._region_planner.plan(q_start, resolution.q, ghosts)
+            self._region_cache[key] = self._timed(result.path, result, toppra=True) if result.solved else None
+            if len(self._region_cache) > 64:
+                self._region_cache.pop(next(iter(self._region_cache)))
+        return self._region_cache[key]
 
     def _region_candidate(self, q_start, target, prediction):
         """A route around everywhere the obstacles have been lately (their whole sweep), cached

@@ -216,6 +216,61 @@ def test_fast_motion_raises_the_learnt_speed_bound(estimator, harmonic_track):
     assert estimator.predict(0, harmonic_track).speed_bound_mps > 0.7 * 2 * np.pi * 0.6
 
 
+class StopsAt:
+    """Moves at `velocity` from `start` until `stop_s`, then stands still."""
+
+    def __init__(self, start, velocity, stop_s):
+        self.moving, self.stop_s = ConstantVelocity(start, velocity), stop_s
+
+    def sample(self, t):
+        sample = self.moving.sample(min(t, self.stop_s))
+        return ObstacleSample(True, sample.position, sample.velocity * (t < self.stop_s))
+
+
+def test_learnt_bounds_forget_a_fast_past():
+    # Fast (0.8 m/s) for 2 s, then still: the bounds widen, and 10 s (BOUND_WINDOW_S) later
+    # they are back at their floors, so a parked obstacle is no longer predicted to rush off.
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+    motion = StopsAt([1.4, 0.0, 0.5], [-0.4, 0.0, 0.0], 2.0)
+    soon = _feed(estimator, motion, 0.0, 4.0)
+    later = _feed(estimator, motion, 4.0 + 1.0 / RATE_HZ, 16.0, track=soon, seed=1)
+    assert estimator.predict(0, soon).speed_bound_mps > 0.45
+    assert estimator.predict(0, later).speed_bound_mps == pytest.approx(EstimatorSpec().min_speed_bound_mps)
+    assert estimator.predict(0, later).accel_bound_mps2 == pytest.approx(EstimatorSpec().min_accel_bound_mps2)
+    _, radius_soon = _error_and_radius(estimator.predict(0, soon), motion, soon.t + 1.0)
+    error, radius_later = _error_and_radius(estimator.predict(0, later), motion, later.t + 1.0)
+    assert error <= radius_later < 0.6 * radius_soon
+
+
+def test_a_still_obstacle_is_predicted_by_the_smooth_filter():
+    # 5 mm noise at 30 Hz: the manoeuvre filter's velocity is ~14 cm/s uncertain, the smooth one ~4 cm/s.
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+    track = _feed(estimator, ConstantVelocity([0.6, 0.0, 0.5], [0.0, 0.0, 0.0]), 0.0, 12.0)
+    prediction = estimator.predict(0, track)
+    manoeuvre_velocity_std = float(np.sqrt(np.max(np.diag(track.P)[3:])))
+    assert prediction.velocity_std_mps < 0.5 * manoeuvre_velocity_std
+    _, radius = prediction.centres_and_radii(track.t + 1.0)
+    assert radius[0] < 0.3
+
+
+def test_a_sudden_start_switches_to_the_manoeuvre_filter_and_is_followed():
+    # Still for 6 s, then off at 1 m/s: within 0.3 s the smooth filter's innovations give it
+    # away, and 0.5 s after the start the prediction 0.3 s ahead holds the true position.
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+
+    class StartsAt:
+        def sample(self, t):
+            return ObstacleSample(True, np.array([1.2 - max(0.0, t - 6.0), 0.0, 0.5]), np.zeros(3))
+    motion = StartsAt()
+    still = _feed(estimator, motion, 0.0, 6.0)
+    assert still.smooth_consistent > 100
+    started = _feed(estimator, motion, 6.0 + 1.0 / RATE_HZ, 6.3, track=still, seed=2)
+    assert started.smooth_consistent < 10  # re-seeded: the manoeuvre filter predicts now
+    followed = _feed(estimator, motion, 6.3 + 1.0 / RATE_HZ, 6.5, track=started, seed=3)
+    error, radius = _error_and_radius(estimator.predict(0, followed), motion, followed.t + 0.3)
+    assert error <= radius
+
+
 # Only the sensor is knowledge
 
 def test_a_change_after_the_last_measurement_is_not_foreseen(estimator, harmonic_track):

@@ -130,6 +130,22 @@ def test_a_leg_keeps_clear_of_an_obstacle_predicted_to_stand_on_the_direct_path(
     assert checker.first_conflict(motion, blocker, 0.0) is None
 
 
+def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_shape(setting):
+    # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be ~10 cm
+    # from where it stands. The route planned around its bare shape hugs it (and fails the
+    # space-time check); the one planned around the grown shape keeps the accept margin.
+    dut = _dut(setting)
+    z = np.zeros(3)
+    blocker = ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([0.62, 0.0, 0.5]), z, 0.003, 0.02,
+                                                  0.1, 0.05, 0.01, 3.0),))
+    simulator = _run(dut, blocker, 1.0)
+    state = dut.cycle_state(simulator.get_context())
+    assert state.leg_active
+    command = state.command
+    motion = dut._checker.sample(command, 0.0, command.end_time)
+    assert dut._checker.first_conflict(motion, blocker.capped(1.0), 0.02) is None
+
+
 def test_a_predicted_conflict_mid_leg_is_reacted_to_without_a_jump_and_within_the_limits(setting):
     scenario, problem = setting
     dut = _dut(setting)
