@@ -103,6 +103,24 @@ class PlanningWorld:
             implicit_context_parallelism=Parallelism.Max() if settings.parallelism else Parallelism(1),
         )
 
+    def set_moving_padding(self, extra_m) -> None:
+        """Grows each moving obstacle by `extra_m[k]` metres beyond the margin (signed
+        distance: an exact Minkowski growth of its shape, not an approximation). Checks made
+        under other paddings are forgotten when it changes."""
+        extra = [float(e) for e in extra_m]
+        if len(extra) != len(self._moving_bodies) or not all(np.isfinite(e) and e >= 0.0 for e in extra):
+            raise ValueError(f"set_moving_padding: expected {len(self._moving_bodies)} finite distances >= 0, "
+                             f"got {extra_m!r}")
+        if extra == getattr(self, "_moving_extra", [0.0] * len(extra)):
+            return
+        self._moving_extra = extra
+        robot_bodies = self.plant.GetBodyIndices(self.arm)
+        for body, grow in zip(self._moving_bodies, extra):
+            for robot_body in robot_bodies:
+                self.checker.SetPaddingBetween(robot_body, body.index(), self.settings.margin + grow)
+        self._free_configs.clear()
+        self._screened.clear()
+
     def full_configuration(self, q_arm, obstacle_positions=None) -> np.ndarray:
         """The checker's q: arm joints plus each moving obstacle at the given position.
 

@@ -43,7 +43,7 @@ from pydrake.systems.framework import LeafSystem
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment
 from rmini_drake.predictive.prediction import ScenePrediction
 from rmini_drake.predictive.reactions import brake, straight_segments
-from rmini_drake.predictive.spacetime import SampledMotion, SpaceTimeChecker
+from rmini_drake.predictive.spacetime import MAX_SAMPLE_MOTION_M, SampledMotion, SpaceTimeChecker
 from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
@@ -355,12 +355,13 @@ class PredictiveCyclePlanner(LeafSystem):
 
     def _inflated_candidate(self, q_start, target, prediction, t_ready: float):
         """A route around each obstacle's predicted place at t_ready grown by what the leg must
-        keep from it: the largest (capped) radius over the reaction horizon plus accept_margin.
-        The snapshot route hugs the bare shape, so next to a slow or parked obstacle whose
-        radius is a few centimetres or more it never passes the space-time check; this one
-        is planned on the region planner's world, the obstacle's ghosts placed around its
-        centre (the centre, 8 around it horizontally and 2 above/below, at the grown radius:
-        their union approximates the grown shape). Cached per start, target and placement."""
+        keep from it: the largest (capped) radius over the reaction horizon, plus
+        accept_margin and half an arm step between check samples. The snapshot route hugs the
+        bare shape, so next to a slow or parked obstacle whose radius is a few centimetres
+        or more it never passes the space-time check. Planned on the region planner's world
+        (one ghost per obstacle, grown exactly by collision padding); near the leg's ends,
+        where the lead time and so the radius is small, the growth stops short of the arm.
+        Cached per start, target and placement."""
         if self._region_planner is None:
             return None
         settings = self._settings
@@ -368,30 +369,30 @@ class PredictiveCyclePlanner(LeafSystem):
         if resolution.q is None:
             return None
         capped = prediction.capped(settings.react_horizon_s)
-        times = t_ready + np.linspace(0.0, settings.react_horizon_s, 5)
-        centres, radii = capped.at(times)
-        margin = self._region_planner.world.settings.margin
-        # Near the leg's ends the lead time (and so the radius) is small, and the ends only
-        # need their own clearance: the growth stops short of them.
+        centres, radii = capped.at(t_ready + np.linspace(0.0, settings.react_horizon_s, 5))
         ends = np.minimum(self._checker.distances(q_start, centres[0]), self._checker.distances(resolution.q, centres[0]))
-        ghosts = []
+        per = self._region_planner.ghosts_per_obstacle
+        ghosts, grow = [], []
         for j in range(len(prediction.obstacles)):
             c = centres[0][j]
-            points = []
+            g = 0.0
             if c is not None and np.isfinite(radii[0, j]):
-                # Grown a little more than needed: the union of shifted copies dips between them.
-                grow = min(1.15 * float(np.max(radii[:, j])) + settings.accept_margin_m, 5.0) - margin
-                grow = max(0.0, min(grow, float(ends[j]) - margin - 0.005))
-                angles = np.arange(8) * np.pi / 4
-                ring = [c + grow * np.array([np.cos(a), np.sin(a), 0.0]) for a in angles]
-                points = [c] + ring + [c + [0.0, 0.0, grow], c - [0.0, 0.0, grow]]
-            ghosts += points + [None] * (self._region_planner.ghosts_per_obstacle - len(points))
+                g = float(np.max(radii[:, j])) + settings.accept_margin_m + 0.5 * MAX_SAMPLE_MOTION_M
+                g = max(0.0, min(g, float(ends[j]) - 0.005) - self._region_planner.world.settings.margin)
+            ghosts += [c] + [None] * (per - 1)
+            grow += [g] + [0.0] * (per - 1)
         if all(g is None for g in ghosts):
             return None
         key = ("inflated", tuple(np.round(q_start, 3)), str(target),
-               tuple(None if g is None else tuple(np.round(g / 0.04).astype(int)) for g in ghosts))
+               tuple(None if g is None else tuple(np.round(g / 0.03).astype(int)) for g in ghosts),
+               tuple(np.round(np.array(grow) / 0.01).astype(int)))
         if key not in self._region_cache:
-            result = self._region_planner.plan(q_start, resolution.q, ghosts)
+            world = self._region_planner.world
+            world.set_moving_padding(grow)
+            try:
+                result = self._region_planner.plan(q_start, resolution.q, ghosts)
+            finally:
+                world.set_moving_padding([0.0] * len(grow))
             self._region_cache[key] = self._timed(result.path, result, toppra=True) if result.solved else None
             if len(self._region_cache) > 64:
                 self._region_cache.pop(next(iter(self._region_cache)))
@@ -552,11 +553,16 @@ class PredictiveCyclePlanner(LeafSystem):
                 # how long each would intrude into the predicted occupancy of all obstacles, then
                 # by how long each stays clear (buckets of `fallback_bucket_s`), then in the order
                 # retreat to the origin, stop, keep, other retreats.
-                horizon_end = t + settings.react_horizon_s + settings.hold_horizon_s
+                # All three over the same span, until the retreat has been parked for
+                # hold_horizon_s (a shorter span hides the intrusion that comes after it: a
+                # stop judged over its first second beat a retreat judged over three, and a
+                # slow arm stopped in the cylinder's stroke was hit).
+                horizon_end = max(t + settings.react_horizon_s, retreat[-1].t1) + settings.hold_horizon_s
                 keep_motion = self._checker.sample(old, t, horizon_end)
-                stop_motion = self._concat(prefix_motion, hold)
+                stop_motion = self._concat(prefix_motion, self._checker.hold(stop.stop_q, stop.stop_time_s,
+                                                                             horizon_end))
                 retreat_motion = self._concat(prefix_motion, self._checker.sample(
-                    JointCommandTrajectory(retreat), stop.stop_time_s, retreat[-1].t1 + settings.hold_horizon_s))
+                    JointCommandTrajectory(retreat), stop.stop_time_s, horizon_end))
                 to_origin = s.origin_q is not None and np.allclose(retreat[-1].q_hold, s.origin_q)
                 bucket = settings.fallback_bucket_s
 

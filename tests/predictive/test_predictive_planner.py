@@ -6,7 +6,7 @@ from helpers import REPO
 from pydrake.systems.analysis import Simulator
 
 from rmini_drake.modes.paper import cycle_targets
-from rmini_drake.modes.predictive import make_predictive_leg_planner, predictive_settings
+from rmini_drake.modes.predictive import make_predictive_leg_planner, predictive_settings, region_planner
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
 from rmini_drake.predictive.planner import PredictiveCyclePlanner
 from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
@@ -24,28 +24,30 @@ def setting():
     return scenario, problem
 
 
-def _dut(setting):
+def _dut(setting, *, with_region_planner=False):
     scenario, problem = setting
     description = problem.ik.kinematics.description
     refuges = refuge_candidates(problem.world, description.lower_limits, description.upper_limits,
                                 [problem.start_q, problem.goal_q], count=4, seed=0)
+    legs = make_predictive_leg_planner(scenario, problem)
     return PredictiveCyclePlanner(
-        leg_planner=make_predictive_leg_planner(scenario, problem), checker=SpaceTimeChecker(problem.world),
+        leg_planner=legs, checker=SpaceTimeChecker(problem.world),
+        region_planner=region_planner(scenario, legs.planner.settings) if with_region_planner else None,
         targets=cycle_targets(scenario), q_initial=problem.start_q, obstacle_count=1,
         full_velocity_limit=description.velocity_limits, full_acceleration_limit=description.acceleration_limits,
         refuges=refuges, latency_model="fixed", fixed_latency_s=0.05, settings=predictive_settings(scenario.spec))
 
 
-def _still(position, made_at=0.0):
+def _still(position, made_at=0.0, accel_bound=0.2):
     """A prediction of an obstacle standing still at `position`, known to within a centimetre."""
     z = np.zeros(3)
     return ScenePrediction((ObstaclePrediction(0, True, made_at, np.asarray(position, float), z, 0.003, 0.01,
-                                               0.2, 0.2, 0.01, 3.0),))
+                                               0.2, accel_bound, 0.01, 3.0),))
 
 
-def _moving(position, velocity, made_at):
-    return ScenePrediction((ObstaclePrediction(0, True, made_at, np.asarray(position, float),
-                                               np.asarray(velocity, float), 0.003, 0.01, 1.0, 0.5, 0.01, 3.0),))
+# Seen at t = 1 s, standing still ahead of the first leg's arm: 8.7 cm from it then, in its
+# way 0.5 s later (the leg would pass 3.5 cm inside it), 0.31 m from where the leg began.
+BLOCKER_AHEAD = [0.65, -0.15, 0.5]
 
 
 def _run(dut, prediction, until_s, context=None, simulator=None):
@@ -121,24 +123,30 @@ def test_an_arm_that_does_not_follow_is_held_where_it_is_before_the_drivers_jump
 
 def test_a_leg_keeps_clear_of_an_obstacle_predicted_to_stand_on_the_direct_path(setting):
     dut = _dut(setting)
-    blocker = _still([0.45, 0.0, 0.5])  # the cylinder parked where the direct crossing goes
+    # The cylinder parked where the direct crossing goes, 9.6 cm from the arm at rest: calm
+    # enough (0.05 m/s^2) that resting there stays predicted-safe (at 0.2 m/s^2 it may be
+    # 0.14 m away in 1 s: the arm would rightly leave first).
+    blocker = _still([0.45, 0.0, 0.5], accel_bound=0.05)
     simulator = _run(dut, blocker, 0.5)
     state = dut.cycle_state(simulator.get_context())
     checker = dut._checker
     command = state.command
     motion = checker.sample(command, 0.0, command.end_time + 0.5)
-    assert checker.first_conflict(motion, blocker, 0.0) is None
+    # Legs are accepted against radii frozen at the reaction horizon (1 s): beyond it the
+    # re-check looks again with fresher measurements.
+    assert checker.first_conflict(motion, blocker.capped(1.0), 0.0) is None
 
 
 def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_shape(setting):
-    # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be ~10 cm
-    # from where it stands. The route planned around its bare shape hugs it (and fails the
-    # space-time check); the one planned around the grown shape keeps the accept margin.
-    dut = _dut(setting)
+    # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be
+    # ~10 cm from where it stands. The route planned around its bare shape hugs it (and
+    # fails the space-time check); the one planned around the grown shape keeps the accept
+    # margin. (The prediction is not refreshed here, so only the first tick is looked at.)
+    dut = _dut(setting, with_region_planner=True)
     z = np.zeros(3)
     blocker = ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([0.62, 0.0, 0.5]), z, 0.003, 0.02,
                                                   0.1, 0.05, 0.01, 3.0),))
-    simulator = _run(dut, blocker, 1.0)
+    simulator = _run(dut, blocker, 0.01)
     state = dut.cycle_state(simulator.get_context())
     assert state.leg_active
     command = state.command
@@ -152,8 +160,8 @@ def test_a_predicted_conflict_mid_leg_is_reacted_to_without_a_jump_and_within_th
     simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
     before = dut.cycle_state(simulator.get_context()).command
     assert before.end_time > 1.2, "the first leg should be running"
-    # Now an obstacle is seen heading for the middle of the crossing.
-    _run(dut, _moving([1.2, 0.0, 0.5], [-1.0, 0.0, 0.0], made_at=1.0), 1.1, simulator=simulator)
+    # Now an obstacle is seen standing in the arm's way.
+    _run(dut, _still(BLOCKER_AHEAD, made_at=1.0), 1.1, simulator=simulator)
     after = dut.cycle_state(simulator.get_context()).command
     assert after is not before
     times, q = _samples(after, 0.9, after.end_time)
@@ -169,7 +177,7 @@ def test_the_reaction_keeps_the_committed_past(setting):
     dut = _dut(setting)
     simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
     before = dut.cycle_state(simulator.get_context()).command
-    _run(dut, _moving([1.2, 0.0, 0.5], [-1.0, 0.0, 0.0], made_at=1.0), 1.1, simulator=simulator)
+    _run(dut, _still(BLOCKER_AHEAD, made_at=1.0), 1.1, simulator=simulator)
     after = dut.cycle_state(simulator.get_context()).command
     for t in (0.5, 0.9, 1.0):
         np.testing.assert_allclose(after.value(t), before.value(t), atol=1e-9)
@@ -178,6 +186,6 @@ def test_the_reaction_keeps_the_committed_past(setting):
 def test_mode_status_counts_reactions(setting):
     dut = _dut(setting)
     simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
-    _run(dut, _moving([1.2, 0.0, 0.5], [-1.0, 0.0, 0.0], made_at=1.0), 1.1, simulator=simulator)
+    _run(dut, _still(BLOCKER_AHEAD, made_at=1.0), 1.1, simulator=simulator)
     replans, retreats, stops, _ = dut.GetOutputPort("mode_status").Eval(simulator.get_context())
     assert replans + retreats + stops >= 1
