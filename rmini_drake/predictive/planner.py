@@ -104,7 +104,7 @@ class PredictiveState:
     legs_failed: int = 0
     log: tuple = ()
     stopped_since_s: float | None = None  # at rest and waiting since (None: moving or leg running)
-    origin_q: np.ndarray | None = None  # where the current leg started: the first refuge to go back to
+    origin_q: np.ndarray | None = None  # where the arm was last parked (a leg's start or a reached target): the first refuge
 
     def __deepcopy__(self, memo):
         return self
@@ -256,11 +256,17 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.recheck_walls.append(time.perf_counter() - began)
         new = None
         if s.leg_active and t + 1e-9 >= s.leg_end_s:  # the leg ran to its end: the arm is at its target
+            # Parked there now: that is where a surprise sends it back to (not where the leg
+            # began, on the far side of whatever it just crossed).
             s = dataclasses.replace(s, leg_active=False, legs_completed=s.legs_completed + 1,
                                     next_target=(s.next_target + 1) % len(self._targets),
-                                    retry_at_s=t, stopped_since_s=t)
+                                    retry_at_s=t, stopped_since_s=t, origin_q=s.command.final_position.copy())
             new = s
-        if conflict is not None and conflict.time_s - t <= settings.react_horizon_s and t >= self._quiet_until:
+        # A quiet period (a retreat running to its refuge, or "keep" just decided) holds off
+        # re-ranking, except for a conflict closer than urgent_s: a retreat that was the
+        # least bad when chosen is not followed into the obstacle.
+        quiet = t < self._quiet_until and not (conflict is not None and conflict.time_s - t <= settings.urgent_s)
+        if conflict is not None and conflict.time_s - t <= settings.react_horizon_s and not quiet:
             new = self._react(t, s, prediction, began, conflict) or new
         elif not s.leg_active and t + 1e-9 >= s.retry_at_s:
             # At rest (a conflict beyond the reaction horizon is only watched: it is re-checked
@@ -532,18 +538,18 @@ class PredictiveCyclePlanner(LeafSystem):
         if kind is None and surprised:
             # An obstacle whose motion is not known yet (nothing can be foreseen a reaction
             # horizon ahead): no ranking of options means anything, so go back to where the
-            # arm was parked when this leg began, unless it is already heading there.
-            # Or on to the leg's target, when that is sooner (the leg is nearly done).
-            # Once there (or on the way), a conflict there is ranked like any other (below).
+            # arm was last parked (where this leg began, or the target of the leg it just
+            # completed), or on to the leg's target when that is sooner (the leg is nearly
+            # done). Already there or on the way: stay the course until the motion is known
+            # (then a conflict is ranked like any other, below).
             retreat = straight_segments([stop.stop_q, s.origin_q], stop.stop_time_s, self._full_v, self._brake_a)
             heading_back = np.allclose(old.final_position, s.origin_q)  # on the way there, or there already
             finishing = s.leg_active and s.leg_end_s - t <= retreat[-1].t1 - t
-            if finishing:
+            if finishing or heading_back:
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
                 return None
-            kind = None if heading_back else "unsafe_retreat"
-            retreat = None if heading_back else retreat
+            kind = "unsafe_retreat"
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q)
             kind = "retreat" if safe else "unsafe_retreat"

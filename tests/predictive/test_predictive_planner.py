@@ -97,6 +97,32 @@ def test_while_perception_is_not_ok_no_leg_starts_and_the_hold_is_reported(setti
     assert [e[1] for e in dut.metrics.events][:2] == ["perception_hold", "perception_live"]
 
 
+def test_an_obstacle_appearing_just_after_a_leg_ends_keeps_the_arm_parked_where_it_arrived(setting):
+    # The first leg runs; perception goes stale, so the arm stays parked at the leg's target;
+    # then an obstacle appears whose motion is not known yet (one sample: its radius a second
+    # ahead is metres). Going "back to where the leg began" would cross the workspace
+    # towards it: the arm stays where it arrived.
+    dut = _dut(setting)
+    context = dut.CreateDefaultContext()
+    dut.GetInputPort("position_measured").FixValue(context, np.zeros(6))
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 0.5, context, Simulator(dut, context))
+    leg = dut.cycle_state(context)
+    assert leg.leg_active
+    dut.GetInputPort("perception_ok").FixValue(context, [0.0])
+    simulator.AdvanceTo(leg.leg_end_s + 0.1)
+    parked = dut.cycle_state(context)
+    assert parked.legs_completed == 1 and not parked.leg_active
+    target_q = parked.command.final_position
+    z = np.zeros(3)
+    unknown = ScenePrediction((ObstaclePrediction(0, True, simulator.get_context().get_time(), np.array([1.0, 0.0, 0.5]),
+                                                  z, 0.003, 2.0, 0.2, 0.2, 0.01, 3.0),))
+    _run(dut, unknown, leg.leg_end_s + 0.6, simulator=simulator)
+    command = dut.cycle_state(context).command
+    for t in np.arange(leg.leg_end_s + 0.1, leg.leg_end_s + 0.6, 0.05):
+        np.testing.assert_allclose(command.value(t), target_q, atol=1e-9)
+    assert dut.metrics.retreats == 0
+
+
 def test_an_arm_that_does_not_follow_is_held_where_it_is_before_the_drivers_jump_threshold(setting):
     import dataclasses
 

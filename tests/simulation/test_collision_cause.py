@@ -49,6 +49,12 @@ def test_an_arm_holding_after_its_last_leg(distances):
     assert _cause(distances, TOUCHING, t=5.0) == cc.HOLDING
 
 
+def test_an_arm_moving_outside_a_leg_was_reacting(distances):
+    legs = [_leg(0.1, 2.0, [None]), _leg(2.2, 2.0, [TOUCHING])]
+    assert cc.collision_cause(5.0, "cylinder", legs, moving_names=["cylinder"], measured_q=HOME, commanded_q=HOME,
+                              distances=distances, commanded_moving=True) == cc.REACTING
+
+
 def test_clear_in_its_snapshot_is_an_outdated_snapshot(distances):
     assert _cause(distances, (1.5, 0.0, 0.5)) == cc.OUTDATED
 
