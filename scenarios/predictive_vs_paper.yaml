@@ -4,6 +4,11 @@
 # literal reading) and at 0.06 Hz (the reading whose paper-mode results look like Table 5,
 # README "Table 5 fidelity"), each speed with an obstacle-free baseline (the cylinder never
 # appears) for the legs/min ratio. Measured latency; perception 30 Hz, 5 mm, 30 ms.
+# The cylinder keeps the seed scenes' own phase (it enters at 5 s at x = 1.0 moving away
+# from the arm); the seeds vary the planner and the sensor noise. With a phase drawn per
+# seed (random_obstacle_phase: true) it can appear next to an arm mid-crossing at up to
+# 2.6 m/s, which no mode that knows obstacles only by measurement can foresee; the README
+# gives those figures separately.
 #   rmini experiment scenarios/predictive_vs_paper.yaml            # 10 seeds x 5 minutes
 #   rmini experiment scenarios/predictive_vs_paper.yaml --iterations 2 --duration 90   # a quick look
 name: predictive_vs_paper
