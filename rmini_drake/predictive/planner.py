@@ -104,7 +104,7 @@ class PredictiveState:
     legs_failed: int = 0
     log: tuple = ()
     stopped_since_s: float | None = None  # at rest and waiting since (None: moving or leg running)
-    origin_q: np.ndarray | None = None  # where the arm was last parked (a leg's start or a reached target): the first refuge
+    origin_q: np.ndarray | None = None  # where the arm was last at rest (a leg's start or target, a refuge, a stop): the first refuge
 
     def __deepcopy__(self, memo):
         return self
@@ -255,12 +255,16 @@ class PredictiveCyclePlanner(LeafSystem):
         conflict = self._recheck(t, s.command, prediction)
         self.metrics.recheck_walls.append(time.perf_counter() - began)
         new = None
+        if t + 1e-9 >= s.command.end_time and (s.origin_q is None
+                                                or not np.array_equal(s.origin_q, s.command.final_position)):
+            # At rest where the command ended (a leg's target, a refuge, a stop): that is where
+            # a surprise sends it back to, not where it was before, on the far side of
+            # whatever it has just crossed.
+            s = new = dataclasses.replace(s, origin_q=s.command.final_position.copy())
         if s.leg_active and t + 1e-9 >= s.leg_end_s:  # the leg ran to its end: the arm is at its target
-            # Parked there now: that is where a surprise sends it back to (not where the leg
-            # began, on the far side of whatever it just crossed).
             s = dataclasses.replace(s, leg_active=False, legs_completed=s.legs_completed + 1,
                                     next_target=(s.next_target + 1) % len(self._targets),
-                                    retry_at_s=t, stopped_since_s=t, origin_q=s.command.final_position.copy())
+                                    retry_at_s=t, stopped_since_s=t)
             new = s
         # A quiet period (a retreat running to its refuge, or "keep" just decided) holds off
         # re-ranking, except for a conflict closer than urgent_s: a retreat that was the
