@@ -104,7 +104,8 @@ class PredictiveState:
     legs_failed: int = 0
     log: tuple = ()
     stopped_since_s: float | None = None  # at rest and waiting since (None: moving or leg running)
-    origin_q: np.ndarray | None = None  # where the arm was last at rest (a leg's start or target, a refuge, a stop): the first refuge
+    # Where the arm was last at rest (a leg's start or target, a refuge, a stop): the first refuge.
+    origin_q: np.ndarray | None = None
 
     def __deepcopy__(self, memo):
         return self
@@ -380,7 +381,8 @@ class PredictiveCyclePlanner(LeafSystem):
             return None
         capped = prediction.capped(settings.react_horizon_s)
         centres, radii = capped.at(t_ready + np.linspace(0.0, settings.react_horizon_s, 5))
-        ends = np.minimum(self._checker.distances(q_start, centres[0]), self._checker.distances(resolution.q, centres[0]))
+        ends = np.minimum(self._checker.distances(q_start, centres[0]),
+                          self._checker.distances(resolution.q, centres[0]))
         per = self._region_planner.ghosts_per_obstacle
         ghosts, grow = [], []
         for j in range(len(prediction.obstacles)):

@@ -199,14 +199,14 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
     planning_walls = [leg.planning_wall_s for leg in planner_state.log]
     cause = None
     if contact_time is not None:
+        before = contact_time - 2 * spec.simulation.log_period_s
         cause = collision_cause(contact_time, contact_with, planner_state.log,
                                 moving_names=[m.name for m in scenario.moving_obstacles],
                                 measured_q=_logged_at(sim, context, "measured", contact_time),
                                 commanded_q=_logged_at(sim, context, "command", contact_time),
                                 distances=sim.monitor.distances.by_name,
-                                commanded_moving=not np.allclose(
-                                    _logged_at(sim, context, "command", contact_time),
-                                    _logged_at(sim, context, "command", contact_time - 2 * spec.simulation.log_period_s)))
+                                commanded_moving=not np.allclose(_logged_at(sim, context, "command", contact_time),
+                                                                 _logged_at(sim, context, "command", before)))
     summary = RunSummary(
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
         planner=_planner_name(spec),

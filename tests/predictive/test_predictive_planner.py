@@ -114,8 +114,9 @@ def test_an_obstacle_appearing_just_after_a_leg_ends_keeps_the_arm_parked_where_
     assert parked.legs_completed == 1 and not parked.leg_active
     target_q = parked.command.final_position
     z = np.zeros(3)
-    unknown = ScenePrediction((ObstaclePrediction(0, True, simulator.get_context().get_time(), np.array([1.0, 0.0, 0.5]),
-                                                  z, 0.003, 2.0, 0.2, 0.2, 0.01, 3.0),))
+    now = simulator.get_context().get_time()
+    unknown = ScenePrediction((ObstaclePrediction(0, True, now, np.array([1.0, 0.0, 0.5]), z, 0.003, 2.0,
+                                                  0.2, 0.2, 0.01, 3.0),))
     _run(dut, unknown, leg.leg_end_s + 0.6, simulator=simulator)
     command = dut.cycle_state(context).command
     for t in np.arange(leg.leg_end_s + 0.1, leg.leg_end_s + 0.6, 0.05):
