@@ -545,12 +545,13 @@ class PredictiveCyclePlanner(LeafSystem):
             # An obstacle whose motion is not known yet (nothing can be foreseen a reaction
             # horizon ahead): no ranking of options means anything, so go back to where the
             # arm was last parked (where this leg began, or the target of the leg it just
-            # completed), or on to the leg's target when that is sooner (the leg is nearly
-            # done). Already there or on the way: stay the course until the motion is known
+            # completed), or on to where the current motion ends when that is sooner (a leg
+            # or a retreat nearly done). Already there or on the way: stay the course until the motion is known
             # (then a conflict is ranked like any other, below).
             retreat = straight_segments([stop.stop_q, s.origin_q], stop.stop_time_s, self._full_v, self._brake_a)
             heading_back = np.allclose(old.final_position, s.origin_q)  # on the way there, or there already
-            finishing = s.leg_active and s.leg_end_s - t <= retreat[-1].t1 - t
+            # Whatever it is doing (a leg, a retreat) ends at rest sooner than going back would.
+            finishing = old.end_time <= retreat[-1].t1
             if finishing or heading_back:
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
