@@ -90,6 +90,7 @@ class PlanningWorld:
                                      for j in self.plant.GetJointIndices(self.arm)
                                      if self.plant.get_joint(j).num_positions() == 1])
         self.obstacle_starts = [body.floating_positions_start() for body in self._moving_bodies]
+        self._moving_extra = [0.0] * len(self._moving_bodies)  # set_moving_padding's growth per moving obstacle
         weights = np.zeros(self.num_positions)
         weights[self.arm_indices] = 1.0
         self.checker = SceneGraphCollisionChecker(
@@ -111,7 +112,7 @@ class PlanningWorld:
         if len(extra) != len(self._moving_bodies) or not all(np.isfinite(e) and e >= 0.0 for e in extra):
             raise ValueError(f"set_moving_padding: expected {len(self._moving_bodies)} finite distances >= 0, "
                              f"got {extra_m!r}")
-        if extra == getattr(self, "_moving_extra", [0.0] * len(extra)):
+        if extra == self._moving_extra:
             return
         self._moving_extra = extra
         robot_bodies = self.plant.GetBodyIndices(self.arm)

@@ -76,7 +76,7 @@ class EstimatorSpec:
     accel_spectral_density: float = 0.5  # manoeuvre filter's process noise, (m/s^2)^2 / Hz
     smooth_accel_spectral_density: float = 0.02  # smooth filter's (used while its innovations are consistent)
     # Floors of the learnt speed and acceleration bounds (the bounds are 1.25 x the fastest
-    # speed and 1.5 x the hardest acceleration seen so far, never less than these).
+    # speed and 1.5 x the hardest acceleration seen in the last BOUND_WINDOW_S, never less).
     min_speed_bound_mps: float = 0.2
     min_accel_bound_mps2: float = 0.2
     confidence: float = 3.0  # sigma multiplier of the radii

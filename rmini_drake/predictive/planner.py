@@ -340,8 +340,11 @@ class PredictiveCyclePlanner(LeafSystem):
         motion = self._checker.sample(JointCommandTrajectory(segments), 0.0, duration)
         return _Candidate(segments, duration, motion, result.path_length_rad, result.waypoints, result.reason)
 
-    def _candidates(self, q_start, target_index: int, prediction: ScenePrediction, t_ready: float):
-        """The static-scene path (cached per start and target), then one around the predicted obstacles."""
+    def _candidates(self, q_start, target_index: int, prediction: ScenePrediction, t_ready: float, *,
+                    routes: bool):
+        """The static-scene path (cached per start and target), then one around the predicted
+        obstacles; with `routes`, and only while nothing direct has fitted, the routes around
+        their grown shapes and around their whole sweep."""
         target = self._targets[target_index]
         key = (tuple(np.round(q_start, 4)), target_index)
         if key not in self._static_cache:
@@ -355,11 +358,11 @@ class PredictiveCyclePlanner(LeafSystem):
             candidate = self._timed(result.path, result, toppra=False) if result.solved else None
             if candidate is not None:
                 yield candidate
-        if not self._found_direct and self._allow_region:  # around the inflated occupancy: when nothing direct fits
+        if routes and not self._found_direct:
             inflated = self._inflated_candidate(q_start, target, prediction, t_ready)
             if inflated is not None:
                 yield inflated
-        if not self._found_direct and self._allow_region:  # around the whole sweep: when nothing direct fits
+        if routes and not self._found_direct:
             region = self._region_candidate(q_start, target, prediction)
             if region is not None:
                 yield region
@@ -398,17 +401,16 @@ class PredictiveCyclePlanner(LeafSystem):
         key = ("inflated", tuple(np.round(q_start, 3)), str(target),
                tuple(None if g is None else tuple(np.round(g / 0.03).astype(int)) for g in ghosts),
                tuple(np.round(np.array(grow) / 0.01).astype(int)))
-        if key not in self._region_cache:
+
+        def plan():
             world = self._region_planner.world
             world.set_moving_padding(grow)
             try:
                 result = self._region_planner.plan(q_start, resolution.q, ghosts)
             finally:
                 world.set_moving_padding([0.0] * len(grow))
-            self._region_cache[key] = self._timed(result.path, result, toppra=True) if result.solved else None
-            if len(self._region_cache) > 64:
-                self._region_cache.pop(next(iter(self._region_cache)))
-        return self._region_cache[key]
+            return self._timed(result.path, result, toppra=True) if result.solved else None
+        return self._cached_route(key, plan)
 
     def _region_candidate(self, q_start, target, prediction):
         """A route around everywhere the obstacles have been lately (their whole sweep), cached
@@ -421,7 +423,8 @@ class PredictiveCyclePlanner(LeafSystem):
             ghosts += points + [None] * (self._region_planner.ghosts_per_obstacle - len(points))
         key = (tuple(np.round(q_start, 3)), str(target),
                tuple(None if g is None else tuple(np.round(g / 0.05).astype(int)) for g in ghosts))
-        if key not in self._region_cache:
+
+        def plan():
             resolution, _ = self._legs.planner.resolve_goal(target, q_start)
             best = None
             for _ in range(REGION_ATTEMPTS if resolution.q is not None else 0):  # keep the quickest route
@@ -429,7 +432,13 @@ class PredictiveCyclePlanner(LeafSystem):
                 candidate = self._timed(result.path, result, toppra=True) if result.solved else None
                 if candidate is not None and (best is None or candidate.duration_s < best.duration_s):
                     best = candidate
-            self._region_cache[key] = best
+            return best
+        return self._cached_route(key, plan)
+
+    def _cached_route(self, key, plan):
+        """plan() (a route on the region planner's world, or None) once per key; the 64 newest are kept."""
+        if key not in self._region_cache:
+            self._region_cache[key] = plan()
             if len(self._region_cache) > 64:
                 self._region_cache.pop(next(iter(self._region_cache)))
         return self._region_cache[key]
@@ -442,10 +451,9 @@ class PredictiveCyclePlanner(LeafSystem):
         full, prediction = prediction, prediction.capped(settings.react_horizon_s)
         self._found_direct = False
         # The simulation waits for this search (and charges it as latency): it stops at its
-        # budget with what it has; the route around the whole sweep is planned only from rest
-        # at a parked pose (not inside a reaction), where waiting for it is safe.
-        self._allow_region = prefix_motion is None
-        for candidate in self._candidates(q_start, target_index, full, t_ready):
+        # budget with what it has; the routes around grown shapes and the whole sweep are
+        # planned only from rest at a parked pose (not inside a reaction), where waiting is safe.
+        for candidate in self._candidates(q_start, target_index, full, t_ready, routes=prefix_motion is None):
             cache, order = {}, []
             delay = 0.0
             deadline = time.perf_counter() + settings.search_budget_s  # per candidate, after planning it
@@ -480,17 +488,16 @@ class PredictiveCyclePlanner(LeafSystem):
                 delay += settings.wait_step_s
         return best
 
-    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw, *,
-                    parked_start: bool = True):
-        """parked_start: the leg leaves from where the arm was parked (it becomes the leg's
-        origin, the first refuge); a replan leaves from a stop mid-way and keeps the old origin."""
+    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw):
+        """The origin (where the arm last came to rest) stays as the tick set it; only before
+        the arm has first come to rest (following the start path) is it the leg's start."""
         segments = prefix + [TimedSegment(prefix[-1].t1, start, None, candidate.motion.qs[0])] \
             + _shift(candidate.segments, start)
         record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=True,
                            duration_s=candidate.duration_s, path_length_rad=candidate.path_length_rad,
                            waypoints=candidate.waypoints, **record_kw)
         return dataclasses.replace(s, command=JointCommandTrajectory(segments), leg_active=True,
-                                   origin_q=candidate.motion.qs[0].copy() if parked_start else s.origin_q,
+                                   origin_q=candidate.motion.qs[0].copy() if s.origin_q is None else s.origin_q,
                                    leg_end_s=start + candidate.duration_s, log=s.log + (record,),
                                    stopped_since_s=None)
 
@@ -544,10 +551,9 @@ class PredictiveCyclePlanner(LeafSystem):
         if kind is None and surprised:
             # An obstacle whose motion is not known yet (nothing can be foreseen a reaction
             # horizon ahead): no ranking of options means anything, so go back to where the
-            # arm was last parked (where this leg began, or the target of the leg it just
-            # completed), or on to where the current motion ends when that is sooner (a leg
-            # or a retreat nearly done). Already there or on the way: stay the course until the motion is known
-            # (then a conflict is ranked like any other, below).
+            # arm last came to rest, or on to where the current motion ends when that is
+            # sooner (a leg or a retreat nearly done). Already there or on the way: stay the
+            # course until the motion is known (then a conflict is ranked like any other).
             retreat = straight_segments([stop.stop_q, s.origin_q], stop.stop_time_s, self._full_v, self._brake_a)
             heading_back = np.allclose(old.final_position, s.origin_q)  # on the way there, or there already
             # Whatever it is doing (a leg, a retreat) ends at rest sooner than going back would.
@@ -582,8 +588,11 @@ class PredictiveCyclePlanner(LeafSystem):
                 def rank(motion, preference):
                     # Less intrusion into the predicted occupancy (depth x time, summed over every
                     # obstacle, in 1 mm s steps) first, then later first conflict, then preference.
-                    intrusion = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m) / 1e-3)
-                    return (-intrusion, np.floor(min(self._clear_until(motion, prediction), 1e6) / bucket),
+                    # (The first-conflict check reuses the distances the intrusion measured.)
+                    distances = {}
+                    intrusion = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m,
+                                                                 cache=distances) / 1e-3)
+                    return (-intrusion, np.floor(min(self._clear_until(motion, prediction, distances), 1e6) / bucket),
                             preference)
                 keep_rank = rank(keep_motion, 1)
                 stop_rank = rank(stop_motion, 2)
@@ -628,8 +637,7 @@ class PredictiveCyclePlanner(LeafSystem):
             self.metrics.replans += 1
             candidate, _, arrival = found
             start = arrival - candidate.duration_s
-            return self._commit_leg(t, s, prefix, candidate, start, dict(kw, reason="replanned"),
-                                    parked_start=s.origin_q is None)
+            return self._commit_leg(t, s, prefix, candidate, start, dict(kw, reason="replanned"))
         stopped_since = stop.stop_time_s if s.stopped_since_s is None else s.stopped_since_s
         if kind in ("retreat", "unsafe_retreat"):
             self.metrics.retreats += 1
@@ -652,9 +660,10 @@ class PredictiveCyclePlanner(LeafSystem):
         now = self._checker.distances(q, centres[0])
         return bool(np.any(np.isfinite(radii[1]) & (radii[1] > SURPRISE_RADIUS_M) & (now < radii[1])))
 
-    def _clear_until(self, motion: SampledMotion, prediction) -> float:
-        """When the motion first comes within react_margin of the predicted occupancy (inf: never)."""
-        conflict = self._checker.first_conflict(motion, prediction, self._settings.react_margin_m)
+    def _clear_until(self, motion: SampledMotion, prediction, cache: dict | None = None) -> float:
+        """When the motion first comes within react_margin of the predicted occupancy (inf: never).
+        cache: distances already measured on these samples (SpaceTimeChecker.first_conflict's)."""
+        conflict = self._checker.first_conflict(motion, prediction, self._settings.react_margin_m, cache=cache)
         return np.inf if conflict is None else conflict.time_s
 
     @staticmethod

@@ -158,9 +158,11 @@ class SpaceTimeChecker:
         finer = self._sampled(np.linspace(lo, hi, count), motion.evaluate, motion.shift)
         return self.first_conflict(finer, prediction, margin_m, depth=depth + 1) is None
 
-    def intrusion(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float) -> float:
+    def intrusion(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
+                  cache: dict | None = None) -> float:
         """How far and how long the motion goes into the predicted occupancy (m s, summed over
-        obstacles and samples): 0 for a motion that keeps clear; ranks motions that do not."""
+        obstacles and samples): 0 for a motion that keeps clear; ranks motions that do not.
+        cache: filled with each sample's distances, in first_conflict's form (key: sample index)."""
         centres, needed = self.requirements(motion, prediction, margin_m, allowance=False)
         if needed.shape[1] == 0 or len(motion.times) < 2:
             return 0.0
@@ -171,6 +173,8 @@ class SpaceTimeChecker:
             if not present.any() or dt[k] <= 0:
                 continue
             d = self.distances(motion.qs[k], centres[k])
+            if cache is not None:
+                cache[k] = (centres[k], d)
             total += float(np.sum(np.maximum(0.0, np.where(present, np.minimum(needed[k], 10.0) - d, 0.0)))) * dt[k]
         return total
 
