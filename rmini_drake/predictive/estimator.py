@@ -40,7 +40,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from rmini_drake.predictive.measurements import MeasurementSet
-from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction
+from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction, cubic_on_grid
 
 HISTORY_S = 40.0
 GRID_S = 0.05
@@ -52,6 +52,9 @@ MIN_COMPARE_S = 2.0
 PERIOD_MATCH_FRACTION = 0.12
 REGION_S = 20.0  # the "where it has been" region covers this much recent history
 REGION_POINTS = 12  # ghosts per obstacle in the region planner's world
+REGION_VOXEL_M = 0.05  # the region is made of the cells of this size the obstacle visited
+MAX_PERIOD_COPIES = 8  # whole periods averaged into the replayed one (at most)
+RAW_TEMPLATE_COPIES = 3  # from this many copies on, the raw history is averaged (not the smoothed one)
 PERIODIC_MISSES = 3  # this many consecutive unforeseen measurements discard the periodic model
 SAVITZKY_GOLAY_7 = np.array([-2.0, 3.0, 6.0, 7.0, 6.0, 3.0, -2.0]) / 21.0
 MIN_MOTION_SPREAD_M = 0.03
@@ -205,15 +208,60 @@ def fit_period(times: np.ndarray, positions: np.ndarray, noise_std_m: float) -> 
                 break  # past the first local minimum: the fundamental period
     if best is None:
         return None
-    period = _refined_period(X, best[0], n)
-    # The worst mismatch of the last period against the one before, at the refined period.
-    m = max(int(MIN_COMPARE_S / GRID_S), best[0])
+    s1 = best[0]
+    # The averaged window reaches a little more than one period back: a replay reads the
+    # template from end - period on, with its cubic's neighbours.
+    m = max(int(MIN_COMPARE_S / GRID_S), s1 + 3)
+    # Every whole period the history holds is averaged into the replayed one (the noise of K
+    # copies is 1/sqrt(K) of one), and the period is refined over all of them (K times finer).
+    single = _refined_period(X, s1, n)
+    copies = min(MAX_PERIOD_COPIES, (n - m - 1) // s1)
+    while copies > 0 and int(round(copies * single / GRID_S)) + 1 + m > n:
+        copies -= 1
+    if copies < 1:
+        return None  # not yet a whole period and the window before it
+    period = _refined_period(X, int(round(copies * single / GRID_S)), n, m) / copies
     window_t = grid[n - m:]
-    shifted = np.stack([np.interp(window_t - period, grid, X[:, k]) for k in range(3)], axis=1)
-    rms = float(np.sqrt(np.mean(np.sum((X[n - m:] - shifted) ** 2, axis=1))))
-    # The difference of two periods carries two errors: one prediction's RMS is rms / sqrt(2).
-    return PeriodicModel(period_s=period, times=grid, positions=X, mismatch_m=rms / np.sqrt(2.0),
-                         smoothing_error_m=smoothing_error)
+    # With enough copies their average needs no smoothing (which rounds a sharp turn alike in
+    # every copy, where no comparison of periods can see it): the raw history is averaged.
+    smooth = copies + 1 < RAW_TEMPLATE_COPIES
+    Y = X if smooth else raw
+
+    def copies_mean(first: int, count: int) -> np.ndarray:
+        """The mean of the history `first`..`first + count - 1` periods back, on window_t."""
+        return np.mean([cubic_on_grid(grid, Y, window_t - k * period) for k in range(first, first + count)], axis=0)
+    # How well the copies before the last one foresee it (leave one out): noise of both, and
+    # whatever does not repeat. The part that is not noise stays in the replay's error; the
+    # noise of the K averaged copies is 1/K of one copy's (computed from the sample times).
+    observed = float(np.mean(np.sum((Y[n - m:] - copies_mean(1, copies)) ** 2, axis=1)))
+    noise = 3.0 * noise_std_m ** 2 * _grid_noise_factor(times, window_t, smooth)
+    systematic = max(0.0, observed - noise * (1.0 + 1.0 / copies))
+    replay_rms = float(np.sqrt(systematic + noise / (copies + 1)))
+    averaged = Y.copy()
+    averaged[n - m:] = (Y[n - m:] + copies * copies_mean(1, copies)) / (copies + 1)
+    return PeriodicModel(period_s=period, times=grid, positions=averaged, mismatch_m=replay_rms,
+                         smoothing_error_m=smoothing_error if smooth else 0.0, copies=copies + 1)
+
+
+def _grid_noise_factor(times: np.ndarray, grid: np.ndarray, smoothed: bool) -> float:
+    """The variance of one grid sample's noise over one measurement's (mean over `grid`):
+    linear interpolation of the measurements onto the grid, then (smoothed) Savitzky-Golay
+    (the three newest samples are not smoothed: _smoothed leaves the ends as they are)."""
+    n = len(grid)
+    taps, weights = (np.arange(-3, 4) * GRID_S, SAVITZKY_GOLAY_7) if smoothed else (np.zeros(1), np.ones(1))
+    at = grid[:, None] + taps[None, :]
+    w = np.broadcast_to(weights, at.shape).copy()
+    if smoothed:
+        at[-3:], w[-3:] = grid[-3:, None], np.eye(1, len(taps), 3)  # the unsmoothed ends: the sample itself
+    i = np.clip(np.searchsorted(times, at), 1, len(times) - 1)
+    span = times[i] - times[i - 1]
+    alpha = np.where(span > 0, np.clip((at - times[i - 1]) / np.where(span > 0, span, 1.0), 0.0, 1.0), 0.0)
+    first = int(i.min()) - 1
+    matrix = np.zeros((n, int(i.max()) - first + 1))
+    rows = np.repeat(np.arange(n), at.shape[1])
+    np.add.at(matrix, (rows, (i - 1 - first).ravel()), (w * (1.0 - alpha)).ravel())
+    np.add.at(matrix, (rows, (i - first).ravel()), (w * alpha).ravel())
+    return float(np.mean(np.sum(matrix ** 2, axis=1)))
 
 
 def _smoothed(X: np.ndarray) -> np.ndarray:
@@ -228,16 +276,17 @@ def _smoothed(X: np.ndarray) -> np.ndarray:
     return smooth
 
 
-def _rms_at(X, s, n):
-    m = max(int(MIN_COMPARE_S / GRID_S), s)
+def _rms_at(X, s, n, m=None):
+    """RMS mismatch of the last m samples (default: MIN_COMPARE_S or one shift) against s samples earlier."""
+    m = max(int(MIN_COMPARE_S / GRID_S), s) if m is None else m
     if s + m > n or s < 1:
         return np.inf
     return float(np.sqrt(np.mean(np.sum((X[n - m:] - X[n - m - s:n - s]) ** 2, axis=1))))
 
 
-def _refined_period(X, s, n) -> float:
-    """Sub-grid period: the vertex of a parabola through the mismatch at s - 1, s, s + 1."""
-    a, b, c = _rms_at(X, s - 1, n) ** 2, _rms_at(X, s, n) ** 2, _rms_at(X, s + 1, n) ** 2
+def _refined_period(X, s, n, m=None) -> float:
+    """Sub-grid shift: the vertex of a parabola through the mismatch at s - 1, s, s + 1."""
+    a, b, c = (_rms_at(X, s + d, n, m) ** 2 for d in (-1, 0, 1))
     denominator = a - 2 * b + c
     if not np.isfinite(denominator) or denominator <= 0:
         return s * GRID_S
@@ -293,10 +342,14 @@ class TrackEstimator:
         return track
 
     def _region(self, track: Track) -> np.ndarray | None:
+        """Where it has been lately: REGION_POINTS of the REGION_VOXEL_M cells its recent history
+        visited (their centres, farthest-point samples). Cells, not the samples themselves, so
+        the region (and the route cached for it) stays the same while the sweep does."""
         recent = track.history_z[track.history_t > track.t - REGION_S]
         if len(recent) < 2:
             return None
-        return farthest_points(recent, REGION_POINTS)
+        cells = np.unique(np.floor(recent / REGION_VOXEL_M).astype(int), axis=0)
+        return farthest_points((cells + 0.5) * REGION_VOXEL_M, REGION_POINTS)
 
     def _periodic_bound(self, model: PeriodicModel, t: float):
         centres, periods = model.centres(np.array([t]))

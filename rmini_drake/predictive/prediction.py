@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+CV_PREFERENCE_FACTOR = 2.0  # constant velocity is preferred to a periodic model only when this many times tighter
 MAX_RADIUS_M = 5.0  # beyond this a prediction says nothing useful: treat it as everywhere
 
 
@@ -30,9 +31,10 @@ class PeriodicModel:
     period_s: float
     times: np.ndarray  # uniform grid, oldest first
     positions: np.ndarray  # (n, 3) on that grid
-    mismatch_m: float  # RMS error of replaying one period (from the last period against the one before)
+    mismatch_m: float  # RMS error of the replayed period (what the copies before the last foresaw of it, less noise)
 
     smoothing_error_m: float = 0.0  # the most the history's smoothing moved a sample (beyond noise)
+    copies: int = 1  # whole periods of history averaged into the last one (what `centres` replays)
 
     def radius(self, confidence: float, periods) -> np.ndarray:
         """confidence x RMS error, growing by a quarter for each further period replayed, plus
@@ -45,8 +47,22 @@ class PeriodicModel:
         periods = np.maximum(1, np.ceil((times - end) / self.period_s - 1e-9)).astype(int)
         back = times - periods * self.period_s
         back = np.clip(back, self.times[0], end)
-        centres = np.stack([np.interp(back, self.times, self.positions[:, k]) for k in range(3)], axis=1)
-        return centres, periods
+        return cubic_on_grid(self.times, self.positions, back), periods
+
+
+def cubic_on_grid(grid: np.ndarray, values: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """values (n, 3) on the uniform grid, interpolated at times (clipped to the grid) with
+    Catmull-Rom cubics: a 0.6 Hz swing read between 0.05 s samples is off 0.1 mm (3 mm linearly)."""
+    n = len(grid)
+    if n < 4:
+        return np.stack([np.interp(times, grid, values[:, k]) for k in range(values.shape[1])], axis=1)
+    step = (grid[-1] - grid[0]) / (n - 1)
+    u = np.clip((np.asarray(times, dtype=float) - grid[0]) / step, 0.0, n - 1.0)
+    i = np.minimum(np.floor(u).astype(int), n - 2)
+    f = (u - i)[:, None]
+    p0, p1, p2, p3 = (values[np.clip(i + d, 0, n - 1)] for d in (-1, 0, 1, 2))
+    return 0.5 * ((2.0 * p1) + (p2 - p0) * f + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * f ** 2
+                  + (3.0 * p1 - p0 - 3.0 * p2 + p3) * f ** 3)
 
 
 @dataclass(frozen=True)
@@ -90,7 +106,10 @@ class ObstaclePrediction:
             p_centres, periods = self.periodic.centres(times)
             periods = np.minimum(periods, np.maximum(1, np.ceil(self.lead_cap_s / self.periodic.period_s)))
             p_radii = self.periodic.radius(self.confidence, periods)
-            better = p_radii < radii
+            # The constant-velocity bound holds only while the acceleration stays within its
+            # learnt bound (over 1 s windows), which a sharp turn can outrun: next to a periodic
+            # model it is used only where it is much the tighter one (a loose periodic fit).
+            better = p_radii < CV_PREFERENCE_FACTOR * radii
             centres = np.where(better[:, None], p_centres, centres)
             radii = np.where(better, p_radii, radii)
         return centres, np.minimum(radii, MAX_RADIUS_M)

@@ -7,7 +7,7 @@ from pydrake.systems.analysis import Simulator
 
 from rmini_drake.predictive.estimator import EstimatorSpec, ObstacleEstimator, Track, TrackEstimator, fit_period
 from rmini_drake.predictive.measurements import MeasurementSet, ObstacleMeasurement
-from rmini_drake.predictive.prediction import ScenePrediction
+from rmini_drake.predictive.prediction import ScenePrediction, cubic_on_grid
 from rmini_drake.scene.obstacle_motion import HarmonicMotion, ObstacleSample, WaypointMotion
 
 RATE_HZ = 30.0
@@ -105,6 +105,54 @@ def test_fit_period_mismatch_is_of_the_order_of_the_noise():
     times = _times(0.0, 20.0)
     model = fit_period(times, _measure(HARMONIC, times), NOISE_M)
     assert 0.0 < model.mismatch_m < 2 * np.sqrt(3) * NOISE_M
+
+
+def test_fit_period_averages_the_whole_periods_it_holds():
+    # 20 s of a 1.67 s swing: the replayed period is the mean of several, so its error
+    # against the true motion is well below one smoothed copy's (~5 mm for 5 mm noise).
+    times = _times(0.0, 20.0)
+    model = fit_period(times, _measure(HARMONIC, times), NOISE_M)
+    assert model.copies >= 5
+    window = model.times[-int(1.0 / 0.6 / 0.05):]
+    replayed, _ = model.centres(window + model.period_s)
+    truth = np.array([HARMONIC.sample(t).position for t in window + model.period_s])
+    assert np.sqrt(np.mean(np.sum((replayed - truth) ** 2, axis=1))) < 0.5 * np.sqrt(3) * NOISE_M
+    assert model.period_s == pytest.approx(1 / 0.6, rel=1e-3)  # refined over all the copies
+
+
+def test_cubic_replay_follows_a_fast_swing_between_grid_samples():
+    grid = np.arange(0.0, 4.0, 0.05)
+    positions = np.array([HARMONIC.sample(t).position for t in grid])
+    times = np.linspace(0.5, 3.0, 200)
+    truth = np.array([HARMONIC.sample(t).position for t in times])
+    error = np.max(np.linalg.norm(cubic_on_grid(grid, positions, times) - truth, axis=1))
+    linear = np.stack([np.interp(times, grid, positions[:, k]) for k in range(3)], axis=1)
+    assert error < 0.001 < np.max(np.linalg.norm(linear - truth, axis=1))
+
+
+TRIANGLE = WaypointMotion([[0.5, 0.5, 0.5], [0.8, -0.3, 0.5], [0.3, -0.2, 0.8], [0.5, 0.5, 0.5]],
+                          [0.0, 1.2, 2.0, 3.1], True, 0.0)
+
+
+@pytest.mark.parametrize("motion, seconds", [(HARMONIC, 30.0), (LOOP, 40.0), (TRIANGLE, 40.0)],
+                         ids=["harmonic", "loop", "sharp-cornered loop"])
+def test_periodic_prediction_covers_the_true_motion(estimator, motion, seconds):
+    # Predictions made every 0.5 s over the second half of the run, 0 to 1.5 s ahead: the
+    # true position lies within the radius, sharp corners included (the averaged template
+    # is not smoothed, and the constant-velocity bound, which a corner outruns, is not
+    # preferred to it for a marginal gain).
+    track, ratios = Track(), []
+    times = _times(0.0, seconds)
+    for i, (t, z) in enumerate(zip(times, _measure(motion, times, seed=3))):
+        track = estimator.ingest(track, t, z)
+        if t > seconds / 2 and i % 15 == 0:
+            prediction = estimator.predict(0, track)
+            assert prediction.periodic is not None
+            lead = t + np.linspace(0.0, 1.5, 16)
+            centres, radii = prediction.centres_and_radii(lead)
+            truth = np.array([motion.sample(x).position for x in lead])
+            ratios += list(np.linalg.norm(centres - truth, axis=1) / radii)
+    assert max(ratios) <= 1.0
 
 
 # TrackEstimator: periodic motions
