@@ -55,6 +55,13 @@ class Conflict:
     slack_m: float  # clearance minus what the prediction needs there (negative)
 
 
+def _margin_around(margin_m, k: int) -> float:
+    """The margin a refinement of sample k keeps: the largest of it and its neighbours'."""
+    if np.ndim(margin_m) == 0:
+        return float(margin_m)
+    return float(np.max(margin_m[max(k - 1, 0):k + 2]))
+
+
 class SpaceTimeChecker:
     """Checks timed arm motions against a ScenePrediction with Drake distance queries."""
 
@@ -86,18 +93,26 @@ class SpaceTimeChecker:
         """Bound on any arm point's motion between consecutive joint samples (m)."""
         return np.atleast_1d(self._bounds @ np.abs(np.diff(qs, axis=0)).T) if len(qs) > 1 else np.zeros(0)
 
+    def displacement_from(self, q, qs: np.ndarray) -> np.ndarray:
+        """Bound on any arm point's distance between pose q and each of qs (m)."""
+        return np.abs(np.atleast_2d(qs) - np.asarray(q, dtype=float)) @ self._bounds
+
     def hold(self, q, t0: float, t1: float) -> SampledMotion:
         times = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / MAX_SAMPLE_DT_S)) + 1))
         q = np.asarray(q, dtype=float)
         return SampledMotion(times, np.tile(q, (len(times), 1)), np.zeros(len(times) - 1), lambda _t: q)
 
-    def requirements(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
+    def requirements(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                      allowance: bool = True):
-        """Predicted centres per sample and the clearance each sample must show (n_samples, n_obstacles)."""
+        """Predicted centres per sample and the clearance each sample must show (n_samples, n_obstacles).
+        margin_m: one margin, or one per sample."""
         centres, radii = prediction.at(motion.times)
         n, m = radii.shape
         if m == 0:
             return centres, radii
+        margin_m = np.asarray(margin_m, dtype=float)
+        if margin_m.ndim == 1:
+            margin_m = margin_m[:, None]
         if not allowance:
             return centres, radii + margin_m
         step = np.zeros((n, m))
@@ -109,10 +124,12 @@ class SpaceTimeChecker:
         neighbour = np.maximum(radii, np.maximum(later, earlier))
         return centres, neighbour + margin_m + allowance
 
-    def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
+    def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                        cache: dict | None = None, order: list[int] | None = None, depth: int = 0,
                        keys=None) -> Conflict | None:
         """The earliest-checked failing sample, or None when the whole motion keeps clear.
+
+        margin_m: one margin, or one per sample (a sample's finer refinement keeps its own).
 
         cache: {key: (centres, distances)} from an earlier check of the same joint samples
         (other obstacle times or a newer prediction); keys: one per sample (default: the sample
@@ -146,17 +163,27 @@ class SpaceTimeChecker:
             j = int(np.argmin(slack))
             if slack[j] < 0:
                 if np.all(np.where(present, d - bare[k], np.inf) >= 0) and motion.evaluate is not None \
-                        and depth < MAX_REFINEMENTS and self._refined_clear(motion, k, prediction, margin_m, depth):
+                        and depth < MAX_REFINEMENTS \
+                        and self._refined_clear(motion, k, prediction, _margin_around(margin_m, k), depth,
+                                                cache, key):
                     continue  # only the between-samples allowance failed, and finer samples pass
                 return Conflict(float(motion.times[k]), j, float(slack[j]))
         return None
 
-    def _refined_clear(self, motion: SampledMotion, k: int, prediction, margin_m: float, depth: int) -> bool:
-        """Samples REFINE_FACTOR times finer on both sides of sample k keep clear (their own allowances)."""
+    def _refined_clear(self, motion: SampledMotion, k: int, prediction, margin_m: float, depth: int,
+                       cache: dict | None = None, key=None) -> bool:
+        """Samples REFINE_FACTOR times finer on both sides of sample k keep clear (their own allowances).
+        With a cache, the finer samples' distances are kept too, named by sample k's key and
+        their times along the motion (so a re-check next tick, or the same leg tried with
+        another start delay, reuses them)."""
         lo, hi = motion.times[max(k - 1, 0)], motion.times[min(k + 1, len(motion.times) - 1)]
         count = REFINE_FACTOR * (2 if 0 < k < len(motion.times) - 1 else 1) + 1
         finer = self._sampled(np.linspace(lo, hi, count), motion.evaluate, motion.shift)
-        return self.first_conflict(finer, prediction, margin_m, depth=depth + 1) is None
+        keys = None
+        if cache is not None:
+            span = (round(float(lo - motion.shift), 6), round(float(hi - motion.shift), 6))
+            keys = [(key, "finer", span, i) for i in range(count)]
+        return self.first_conflict(finer, prediction, margin_m, cache=cache, depth=depth + 1, keys=keys) is None
 
     def intrusion(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
                   cache: dict | None = None) -> float:

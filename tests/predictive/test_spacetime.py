@@ -217,3 +217,37 @@ def test_conflict_between_samples_is_caught(dut):
     conflict = dut.first_conflict(dut.hold(HOME, 0.0, 1.0), DARTING, 0.0)
     assert conflict is not None
     assert 0.4 < conflict.time_s < 0.55
+
+
+# Per-sample margins and the finer samples' cache.
+
+def test_a_margin_per_sample_applies_where_it_is_given(dut, world):
+    # A still obstacle 3 cm from HOME (beyond its 5 mm radius): a 1 cm margin passes, a 5 cm
+    # one does not, and a per-sample margin fails only where it asks for 5 cm.
+    distances = ObstacleDistances(world, 1.5)
+    x = 0.6
+    while distances.distances(HOME, [np.array([x, 0.0, 0.5])])[0] > 0.035:
+        x -= 0.002
+    prediction = _prediction([x, 0.0, 0.5])
+    hold = dut.hold(HOME, 0.0, 1.0)
+    assert dut.first_conflict(hold, prediction, 0.01) is None
+    assert dut.first_conflict(hold, prediction, 0.05) is not None
+    margins = np.full(len(hold.times), 0.01)
+    margins[-3:] = 0.05
+    conflict = dut.first_conflict(hold, prediction, margins)
+    assert conflict is not None and conflict.time_s >= hold.times[-3] - 1e-9
+
+
+def test_finer_samples_are_cached_and_give_the_same_answer(dut):
+    # The darting obstacle shifted a little later: only the between-samples allowance fails,
+    # so the check refines; a second check with the same cache answers with fewer queries.
+    prediction = _prediction([0.35, -0.15 - 6.0 * 0.45 - 0.6, 0.5], [0.0, 6.0, 0.0], base_radius_m=0.0)
+    hold = dut.hold(HOME, 0.0, 1.0)
+    fresh = dut.first_conflict(hold, prediction, 0.0)
+    cache = {}
+    first = dut.first_conflict(hold, prediction, 0.0, cache=cache)
+    assert any(isinstance(k, tuple) and k[1] == "finer" for k in cache)
+    before = dut.queries
+    again = dut.first_conflict(hold, prediction, 0.0, cache=cache)
+    assert fresh == first == again
+    assert dut.queries - before < len(hold.times)
