@@ -106,12 +106,13 @@ class PlanningWorld:
 
     def set_moving_padding(self, extra_m) -> None:
         """Grows each moving obstacle by `extra_m[k]` metres beyond the margin (signed
-        distance: an exact Minkowski growth of its shape, not an approximation). Checks made
-        under other paddings are forgotten when it changes."""
+        distance: an exact Minkowski growth of its shape, not an approximation; down to
+        -margin, the bare shape). Checks made under other paddings are forgotten when it changes."""
         extra = [float(e) for e in extra_m]
-        if len(extra) != len(self._moving_bodies) or not all(np.isfinite(e) and e >= 0.0 for e in extra):
-            raise ValueError(f"set_moving_padding: expected {len(self._moving_bodies)} finite distances >= 0, "
-                             f"got {extra_m!r}")
+        floor = -self.settings.margin
+        if len(extra) != len(self._moving_bodies) or not all(np.isfinite(e) and e >= floor for e in extra):
+            raise ValueError(f"set_moving_padding: expected {len(self._moving_bodies)} finite distances >= "
+                             f"{floor} (-margin), got {extra_m!r}")
         if extra == self._moving_extra:
             return
         self._moving_extra = extra

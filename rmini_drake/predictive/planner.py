@@ -47,7 +47,9 @@ from rmini_drake.predictive.spacetime import MAX_SAMPLE_MOTION_M, SampledMotion,
 from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
-REGION_ATTEMPTS = 2  # routes around the sweep planned per (start, target, sweep); the quickest is kept
+END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start or goal pose is near
+RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
+REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,10 @@ class PredictiveSettings:
     max_wait_s: float = 3.0  # latest start delay a leg may choose
     wait_step_s: float = 0.1
     accept_margin_m: float = 0.03  # a new leg keeps this beyond the predicted occupancy
+    # ... except within this (any arm point's distance) of its start or end pose, where it
+    # grows from react_margin_m (an arm nearly at a pose needs what parking there needs).
+    # 0: off (the default: it bought no legs/min and cost clearance, README).
+    accept_taper_m: float = 0.0
     react_margin_m: float = 0.005  # the committed command is replaced below this
     retry_delay_s: float = 0.1
     refuge_count: int = 24
@@ -119,6 +125,7 @@ class _Candidate:
     path_length_rad: float
     waypoints: int
     reason: str
+    margins: np.ndarray  # per motion sample: what it keeps beyond the predicted occupancy to be accepted
 
 
 def _shift(segments, dt):
@@ -301,7 +308,9 @@ class PredictiveCyclePlanner(LeafSystem):
         ticks check the same joint samples and reuse their distances where the prediction
         moved too little to matter (the Lipschitz bound in SpaceTimeChecker)."""
         settings = self._settings
-        if self._recheck_command is not command:
+        # (While the arm waits, one command is re-checked for many ticks, and the finer samples
+        # around its parked end move with the clock: the cache is bounded.)
+        if self._recheck_command is not command or len(self._recheck_cache) > RECHECK_CACHE_LIMIT:
             self._recheck_command = command
             self._recheck_motion = self._checker.sample(command, command.start_time, command.end_time)
             self._recheck_cache = {}
@@ -338,7 +347,16 @@ class PredictiveCyclePlanner(LeafSystem):
             segments = straight_segments(path, 0.0, self._legs.velocity_limit, self._legs.acceleration_limit)
             duration = segments[-1].t1
         motion = self._checker.sample(JointCommandTrajectory(segments), 0.0, duration)
-        return _Candidate(segments, duration, motion, result.path_length_rad, result.waypoints, result.reason)
+        return _Candidate(segments, duration, motion, result.path_length_rad, result.waypoints, result.reason,
+                          self._accept_margins(motion))
+
+    def _accept_margins(self, motion: SampledMotion) -> np.ndarray:
+        """accept_margin_m along the leg, tapering to react_margin_m at its start and end poses."""
+        settings = self._settings
+        near_end = np.minimum(self._checker.displacement_from(motion.qs[0], motion.qs),
+                              self._checker.displacement_from(motion.qs[-1], motion.qs))
+        share = np.clip(near_end / settings.accept_taper_m, 0.0, 1.0) if settings.accept_taper_m > 0 else 1.0
+        return settings.react_margin_m + (settings.accept_margin_m - settings.react_margin_m) * share
 
     def _candidates(self, q_start, target_index: int, prediction: ScenePrediction, t_ready: float, *,
                     routes: bool):
@@ -422,18 +440,57 @@ class PredictiveCyclePlanner(LeafSystem):
             points = [] if p.region is None else list(p.region)
             ghosts += points + [None] * (self._region_planner.ghosts_per_obstacle - len(points))
         key = (tuple(np.round(q_start, 3)), str(target),
-               tuple(None if g is None else tuple(np.round(g / 0.05).astype(int)) for g in ghosts))
+               tuple(None if g is None else tuple(np.floor(g / 0.05).astype(int)) for g in ghosts))
 
         def plan():
             resolution, _ = self._legs.planner.resolve_goal(target, q_start)
-            best = None
-            for _ in range(REGION_ATTEMPTS if resolution.q is not None else 0):  # keep the quickest route
-                result = self._region_planner.plan(q_start, resolution.q, ghosts)
-                candidate = self._timed(result.path, result, toppra=True) if result.solved else None
-                if candidate is not None and (best is None or candidate.duration_s < best.duration_s):
-                    best = candidate
-            return best
+            if resolution.q is None:
+                return None
+            # Where the sweep reaches the leg's own start or goal (the cycle poses sit 2 cm from
+            # the paper's cylinder at its closest), no route avoids it: those ghosts are left to
+            # the space-time check, which times the leg's ends around the obstacle.
+            placed, padding = self._clear_of_ends(ghosts, (q_start, resolution.q))
+            # Keep the quickest route, ranked by its rest-to-rest timing (~100x cheaper than
+            # Toppra, which then times only the one kept).
+            world = self._region_planner.world
+            world.set_moving_padding(padding)
+            try:
+                solved = [r for r in (self._region_planner.plan(q_start, resolution.q, placed)
+                                      for _ in range(REGION_ATTEMPTS)) if r.solved]
+            finally:
+                world.set_moving_padding([0.0] * len(padding))
+            if not solved:
+                return None
+            legs = self._legs
+            best = min(solved, key=lambda r: straight_segments(r.path, 0.0, legs.velocity_limit,
+                                                               legs.acceleration_limit)[-1].t1)
+            return self._timed(best.path, best, toppra=True)
         return self._cached_route(key, plan)
+
+    def _clear_of_ends(self, ghosts: list, poses):
+        """The ghosts and their padding for a route from and to `poses`: a ghost the region
+        world finds in collision with a pose keeps only END_GHOST_MARGIN_M of margin (the
+        arm must leave that pose next to it anyway), and is left out if even that touches."""
+        world = self._region_planner.world
+        shrunk = END_GHOST_MARGIN_M - world.settings.margin
+        touching = [i for i, g in enumerate(ghosts) if g is not None and not self._ghost_free(ghosts, i, poses)]
+        padding = [shrunk if i in touching else 0.0 for i in range(len(ghosts))]
+        if not touching:
+            return list(ghosts), padding
+        kept = list(ghosts)
+        world.set_moving_padding(padding)
+        try:
+            for i in touching:
+                if not self._ghost_free(ghosts, i, poses):
+                    kept[i], padding[i] = None, 0.0
+        finally:
+            world.set_moving_padding([0.0] * len(ghosts))
+        return kept, padding
+
+    def _ghost_free(self, ghosts: list, i: int, poses) -> bool:
+        alone = [None] * len(ghosts)
+        alone[i] = ghosts[i]
+        return all(self._region_planner.world.config_free(q, alone) for q in poses)
 
     def _cached_route(self, key, plan):
         """plan() (a route on the region planner's world, or None) once per key; the 64 newest are kept."""
@@ -466,7 +523,7 @@ class PredictiveCyclePlanner(LeafSystem):
                                             start + candidate.duration_s + settings.hold_horizon_s)
                 leg = candidate.motion.shifted(start)
                 part = "leg"
-                conflict = self._checker.first_conflict(leg, prediction, settings.accept_margin_m, cache, order)
+                conflict = self._checker.first_conflict(leg, prediction, candidate.margins, cache, order)
                 # Waiting and parking are at rest: they need the re-check's margin, not the leg's.
                 if conflict is None and wait is not None:
                     part, conflict = "wait", self._checker.first_conflict(wait, prediction, settings.react_margin_m)

@@ -255,7 +255,7 @@ def _validate_perception(source: str, spec: Scenario) -> None:
         raise located(source, "predictive.recheck_rate_hz",
                       f"must be at least 50 Hz (how often the committed command is re-checked), "
                       f"got {q.recheck_rate_hz}")
-    for field_name in ("max_wait_s", "accept_margin_m", "react_margin_m", "min_speed_bound_mps",
+    for field_name in ("max_wait_s", "accept_margin_m", "accept_taper_m", "react_margin_m", "min_speed_bound_mps",
                        "min_accel_bound_mps2", "max_tracking_error_rad"):
         value = getattr(q, field_name)
         if not (np.isfinite(value) and value >= 0):

@@ -124,6 +124,10 @@ class PredictiveSpec:
     hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
     max_wait_s: float = 3.0  # latest start delay a leg may choose
     accept_margin_m: float = 0.03  # new legs keep this beyond the predicted occupancy (hysteresis over react_margin_m)
+    # ... growing from react_margin_m over this much arm motion from the leg's start and end
+    # poses (an arm at a pose needs what parking there needs). 0 (accept_margin_m throughout):
+    # 0.05 gave no more legs/min in 24 runs and a 0.6 mm near miss (README).
+    accept_taper_m: float = 0.0
     react_margin_m: float = 0.005  # the committed command is replaced when it would come closer
     min_speed_bound_mps: float = 0.2  # floors of the learnt obstacle speed/acceleration bounds
     min_accel_bound_mps2: float = 0.2

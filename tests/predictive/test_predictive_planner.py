@@ -1,5 +1,7 @@
 """PredictiveCyclePlanner on its own (dut), with real planning on the seed scene and a prediction set by hand."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from helpers import REPO
@@ -24,7 +26,7 @@ def setting():
     return scenario, problem
 
 
-def _dut(setting, *, with_region_planner=False):
+def _dut(setting, *, with_region_planner=False, **settings):
     scenario, problem = setting
     description = problem.ik.kinematics.description
     refuges = refuge_candidates(problem.world, description.lower_limits, description.upper_limits,
@@ -35,7 +37,8 @@ def _dut(setting, *, with_region_planner=False):
         region_planner=region_planner(scenario, legs.planner.settings) if with_region_planner else None,
         targets=cycle_targets(scenario), q_initial=problem.start_q, obstacle_count=1,
         full_velocity_limit=description.velocity_limits, full_acceleration_limit=description.acceleration_limits,
-        refuges=refuges, latency_model="fixed", fixed_latency_s=0.05, settings=predictive_settings(scenario.spec))
+        refuges=refuges, latency_model="fixed", fixed_latency_s=0.05,
+        settings=dataclasses.replace(predictive_settings(scenario.spec), **settings))
 
 
 def _still(position, made_at=0.0, accel_bound=0.2):
@@ -179,6 +182,45 @@ def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_sh
     command = state.command
     motion = dut._checker.sample(command, 0.0, command.end_time)
     assert dut._checker.first_conflict(motion, blocker.capped(1.0), 0.02) is None
+
+
+def test_a_leg_keeps_the_parked_margin_at_its_poses_and_the_accept_margin_between(setting):
+    # An arm (nearly) at a cycle pose needs what parking there needs (react_margin); away from
+    # both poses a leg keeps accept_margin.
+    scenario, problem = setting
+    dut = _dut(setting, accept_taper_m=0.05)
+    settings = dut._settings
+    result = dut._legs.planner.plan(problem.start_q, problem.goal_q, None)
+    candidate = dut._timed(result.path, result, toppra=True)
+    assert candidate.margins[0] == pytest.approx(settings.react_margin_m)
+    assert candidate.margins[-1] == pytest.approx(settings.react_margin_m)
+    assert np.max(candidate.margins) == pytest.approx(settings.accept_margin_m)
+    assert np.all(np.diff(candidate.margins[:5]) >= 0)
+    plain = _dut(setting)  # the default: accept_margin throughout
+    assert np.all(plain._timed(result.path, result, toppra=True).margins == pytest.approx(settings.accept_margin_m))
+
+
+def test_a_route_round_the_whole_sweep_is_found_though_the_sweep_reaches_both_poses(setting):
+    # The paper's cylinder sweeps x = 0.3..1.7 m; at its closest it is 2 cm from both cycle
+    # poses, inside the region world's 3 cm margin: the ghosts there keep only a few
+    # millimetres (the leg's timing keeps it clear of the obstacle), the rest keep 3 cm.
+    scenario, problem = setting
+    dut = _dut(setting, with_region_planner=True)
+    z = np.zeros(3)
+    sweep = np.array([[x, 0.0, 0.5] for x in np.linspace(0.3, 1.7, 12)])
+    prediction = ScenePrediction((ObstaclePrediction(0, True, 0.0, sweep[0], z, 0.003, 0.02, 2.6, 10.0, 0.01, 3.0,
+                                                     region=sweep),))
+    route = dut._region_candidate(problem.start_q, cycle_targets(scenario)[1], prediction)
+    assert route is not None
+    world = dut._region_planner.world
+    placed = [None] * dut._region_planner.ghosts_per_obstacle
+    placed[0] = sweep[0]
+    assert not world.config_free(problem.start_q, placed)  # the near end touches the pose at 3 cm
+    # Away from its ends the route keeps the full margin from every ghost.
+    ghosts = list(sweep)
+    middle = route.motion.qs[len(route.motion.qs) // 3: 2 * len(route.motion.qs) // 3]
+    far_ghosts = [g if g[0] > 0.6 else None for g in ghosts]
+    assert all(world.config_free(q, far_ghosts) for q in middle)
 
 
 def test_a_predicted_conflict_mid_leg_is_reacted_to_without_a_jump_and_within_the_limits(setting):

@@ -59,6 +59,7 @@ def test_a_minute_of_the_literal_cylinder_with_noisy_late_measurements_has_no_co
     ("predictive.reaction_speed_scaling=0", ["predictive.reaction_speed_scaling", "must be in (0, 1]"]),
     ("planning.mode=clairvoyant", ["planning.mode", "unknown mode 'clairvoyant'"]),
     ("predictive.recheck_rate_hz=10", ["predictive.recheck_rate_hz", "at least 50 Hz"]),
+    ("predictive.accept_taper_m=-0.01", ["predictive.accept_taper_m", "must be >= 0"]),
     ("predictive.planner=Teleport", ["predictive.planner", "unknown planner 'Teleport'"]),
 ])
 def test_bad_predictive_input_is_one_line_naming_the_key(tmp_path, setting, fragments):
