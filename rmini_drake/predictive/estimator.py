@@ -336,9 +336,13 @@ class TrackEstimator:
                         periodic=periodic, periodic_misses=misses,
                         xs=xs, Ps=Ps, smooth_nis=nis, smooth_consistent=consistent)
         if self.spec.periodic and sample_time_s - track.last_fit_s >= REFIT_PERIOD_S:
+            # A refit that finds no period keeps the model it had: near a turning point the
+            # last two seconds barely move and the fit says "still" (a 0.06 Hz swing lost its
+            # model for a second at each end, the CV radius 1 s ahead went from 1 to 30 cm,
+            # and an arm working beside the near end was hit). Only measurements it did not
+            # foresee (above) discard a model; one not refitted grows a quarter per period.
             model = fit_period(history_t, history_z, self.spec.noise_std_m)
-            track = replace(track, periodic=model if (model is not None or periodic is None) else None,
-                            last_fit_s=sample_time_s)
+            track = replace(track, periodic=model if model is not None else periodic, last_fit_s=sample_time_s)
         return track
 
     def _region(self, track: Track) -> np.ndarray | None:

@@ -331,6 +331,21 @@ def test_a_change_after_the_last_measurement_is_not_foreseen(estimator, harmonic
     assert np.linalg.norm(centre - stopped.sample(t0 + 1.0).position) > 0.3  # B is 0.41 m from A there
 
 
+def test_a_slow_swing_keeps_its_periodic_model_through_its_turning_points(estimator):
+    # The paper's cylinder at 0.06 Hz: near each end it barely moves for seconds, so a refit
+    # there finds no period; the model it had must stay (it predicts the turn well).
+    slow = HarmonicMotion([1.0, 0.0, 0.5], [1, 0, 0], 0.7, 0.06, 0.0, appear_time_s=0.0)
+    track = _feed(estimator, slow, 0.0, 40.0)
+    assert track.periodic is not None
+    times = _times(40.0 + 1.0 / RATE_HZ, 60.0)  # a turning point at 45.8 s (near end) and 54.2 s
+    lost = []
+    for t, z in zip(times, _measure(slow, times, seed=1)):
+        track = estimator.ingest(track, t, z)
+        if track.periodic is None:
+            lost.append(t)
+    assert lost == []
+
+
 def test_periodic_model_is_discarded_after_the_motion_changes(estimator, harmonic_track):
     t0 = harmonic_track.t
     elsewhere = ConstantVelocity([1.0, 0.6, 0.5], [0.0, 0.0, 0.0])
