@@ -19,6 +19,7 @@ interpolated along with the arm).
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -122,6 +123,15 @@ class PlanningWorld:
                 self.checker.SetPaddingBetween(robot_body, body.index(), self.settings.margin + grow)
         self._free_configs.clear()
         self._screened.clear()
+
+    @contextmanager
+    def moving_padding(self, extra_m):
+        """set_moving_padding(extra_m) for the body of a `with`, then back to none."""
+        self.set_moving_padding(extra_m)
+        try:
+            yield self
+        finally:
+            self.set_moving_padding([0.0] * len(self._moving_bodies))
 
     def full_configuration(self, q_arm, obstacle_positions=None) -> np.ndarray:
         """The checker's q: arm joints plus each moving obstacle at the given position.

@@ -226,19 +226,16 @@ def fit_period(times: np.ndarray, positions: np.ndarray, noise_std_m: float) -> 
     # every copy, where no comparison of periods can see it): the raw history is averaged.
     smooth = copies + 1 < RAW_TEMPLATE_COPIES
     Y = X if smooth else raw
-
-    def copies_mean(first: int, count: int) -> np.ndarray:
-        """The mean of the history `first`..`first + count - 1` periods back, on window_t."""
-        return np.mean([cubic_on_grid(grid, Y, window_t - k * period) for k in range(first, first + count)], axis=0)
     # How well the copies before the last one foresee it (leave one out): noise of both, and
     # whatever does not repeat. The part that is not noise stays in the replay's error; the
     # noise of the K averaged copies is 1/K of one copy's (computed from the sample times).
-    observed = float(np.mean(np.sum((Y[n - m:] - copies_mean(1, copies)) ** 2, axis=1)))
+    before = np.mean([cubic_on_grid(grid, Y, window_t - k * period) for k in range(1, copies + 1)], axis=0)
+    observed = float(np.mean(np.sum((Y[n - m:] - before) ** 2, axis=1)))
     noise = 3.0 * noise_std_m ** 2 * _grid_noise_factor(times, window_t, smooth)
     systematic = max(0.0, observed - noise * (1.0 + 1.0 / copies))
     replay_rms = float(np.sqrt(systematic + noise / (copies + 1)))
     averaged = Y.copy()
-    averaged[n - m:] = (Y[n - m:] + copies * copies_mean(1, copies)) / (copies + 1)
+    averaged[n - m:] = (Y[n - m:] + copies * before) / (copies + 1)
     return PeriodicModel(period_s=period, times=grid, positions=averaged, mismatch_m=replay_rms,
                          smoothing_error_m=smoothing_error if smooth else 0.0, copies=copies + 1)
 

@@ -41,6 +41,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment
+from rmini_drake.predictive.estimator import REGION_VOXEL_M
 from rmini_drake.predictive.prediction import ScenePrediction
 from rmini_drake.predictive.reactions import brake, straight_segments
 from rmini_drake.predictive.spacetime import MAX_SAMPLE_MOTION_M, SampledMotion, SpaceTimeChecker
@@ -353,9 +354,11 @@ class PredictiveCyclePlanner(LeafSystem):
     def _accept_margins(self, motion: SampledMotion) -> np.ndarray:
         """accept_margin_m along the leg, tapering to react_margin_m at its start and end poses."""
         settings = self._settings
+        if settings.accept_taper_m <= 0:
+            return np.full(len(motion.times), settings.accept_margin_m)
         near_end = np.minimum(self._checker.displacement_from(motion.qs[0], motion.qs),
                               self._checker.displacement_from(motion.qs[-1], motion.qs))
-        share = np.clip(near_end / settings.accept_taper_m, 0.0, 1.0) if settings.accept_taper_m > 0 else 1.0
+        share = np.clip(near_end / settings.accept_taper_m, 0.0, 1.0)
         return settings.react_margin_m + (settings.accept_margin_m - settings.react_margin_m) * share
 
     def _candidates(self, q_start, target_index: int, prediction: ScenePrediction, t_ready: float, *,
@@ -421,12 +424,8 @@ class PredictiveCyclePlanner(LeafSystem):
                tuple(np.round(np.array(grow) / 0.01).astype(int)))
 
         def plan():
-            world = self._region_planner.world
-            world.set_moving_padding(grow)
-            try:
+            with self._region_planner.world.moving_padding(grow):
                 result = self._region_planner.plan(q_start, resolution.q, ghosts)
-            finally:
-                world.set_moving_padding([0.0] * len(grow))
             return self._timed(result.path, result, toppra=True) if result.solved else None
         return self._cached_route(key, plan)
 
@@ -440,25 +439,28 @@ class PredictiveCyclePlanner(LeafSystem):
             points = [] if p.region is None else list(p.region)
             ghosts += points + [None] * (self._region_planner.ghosts_per_obstacle - len(points))
         key = (tuple(np.round(q_start, 3)), str(target),
-               tuple(None if g is None else tuple(np.floor(g / 0.05).astype(int)) for g in ghosts))
+               tuple(None if g is None else tuple(np.floor(g / REGION_VOXEL_M).astype(int)) for g in ghosts))
 
         def plan():
             resolution, _ = self._legs.planner.resolve_goal(target, q_start)
             if resolution.q is None:
                 return None
             # Where the sweep reaches the leg's own start or goal (the cycle poses sit 2 cm from
-            # the paper's cylinder at its closest), no route avoids it: those ghosts are left to
-            # the space-time check, which times the leg's ends around the obstacle.
-            placed, padding = self._clear_of_ends(ghosts, (q_start, resolution.q))
+            # the paper's cylinder at its closest), no route avoids it: a ghost the region world
+            # finds touching a pose keeps only END_GHOST_MARGIN_M there (collision padding), and
+            # the space-time check times the leg's ends around the obstacle.
             # Keep the quickest route, ranked by its rest-to-rest timing (~100x cheaper than
             # Toppra, which then times only the one kept).
-            world = self._region_planner.world
-            world.set_moving_padding(padding)
-            try:
+            poses = (q_start, resolution.q)
+            touching = [i for i, g in enumerate(ghosts) if g is not None and not self._ghost_free(ghosts, i, poses)]
+            shrunk = END_GHOST_MARGIN_M - self._region_planner.world.settings.margin
+            with self._region_planner.world.moving_padding([shrunk if i in touching else 0.0
+                                                            for i in range(len(ghosts))]):
+                # A ghost that touches a pose even at END_GHOST_MARGIN_M is left out.
+                placed = [None if i in touching and not self._ghost_free(ghosts, i, poses) else g
+                          for i, g in enumerate(ghosts)]
                 solved = [r for r in (self._region_planner.plan(q_start, resolution.q, placed)
                                       for _ in range(REGION_ATTEMPTS)) if r.solved]
-            finally:
-                world.set_moving_padding([0.0] * len(padding))
             if not solved:
                 return None
             legs = self._legs
@@ -467,27 +469,8 @@ class PredictiveCyclePlanner(LeafSystem):
             return self._timed(best.path, best, toppra=True)
         return self._cached_route(key, plan)
 
-    def _clear_of_ends(self, ghosts: list, poses):
-        """The ghosts and their padding for a route from and to `poses`: a ghost the region
-        world finds in collision with a pose keeps only END_GHOST_MARGIN_M of margin (the
-        arm must leave that pose next to it anyway), and is left out if even that touches."""
-        world = self._region_planner.world
-        shrunk = END_GHOST_MARGIN_M - world.settings.margin
-        touching = [i for i, g in enumerate(ghosts) if g is not None and not self._ghost_free(ghosts, i, poses)]
-        padding = [shrunk if i in touching else 0.0 for i in range(len(ghosts))]
-        if not touching:
-            return list(ghosts), padding
-        kept = list(ghosts)
-        world.set_moving_padding(padding)
-        try:
-            for i in touching:
-                if not self._ghost_free(ghosts, i, poses):
-                    kept[i], padding[i] = None, 0.0
-        finally:
-            world.set_moving_padding([0.0] * len(ghosts))
-        return kept, padding
-
     def _ghost_free(self, ghosts: list, i: int, poses) -> bool:
+        """Ghost i alone is clear of every pose in the region world (at its current padding)."""
         alone = [None] * len(ghosts)
         alone[i] = ghosts[i]
         return all(self._region_planner.world.config_free(q, alone) for q in poses)
