@@ -3,7 +3,8 @@
     python tools/prediction_accuracy.py [--noise 0.005] [--seeds 2] [--output DIR]
 
 Feeds the TrackEstimator noisy 30 Hz measurements of repeating motions (the paper's
-cylinder at 0.6 and 0.06 Hz, a back-and-forth track, a sharp-cornered loop, a 14 s loop)
+cylinder at 0.6 and 0.06 Hz, a back-and-forth track, a sharp-cornered loop, a 14 s loop, random sharp corners that
+never repeat, stop-and-go)
 and, every 0.5 s over the second half of each run, compares its prediction 0.03-1.53 s
 ahead with the true motion: the share of samples inside the radius (coverage), the
 largest error / radius, the median radius and the 99th-percentile error. It prints a
@@ -23,6 +24,17 @@ from rmini_drake.predictive.estimator import EstimatorSpec, Track, TrackEstimato
 from rmini_drake.scene.obstacle_motion import HarmonicMotion, WaypointMotion
 
 RATE_HZ = 30.0
+
+
+def _random_corners() -> WaypointMotion:
+    """Straight runs at 0.3-1.2 m/s between random points of a 1 m box, turning sharply at each
+    (seeded, 60 s long: no period to learn)."""
+    rng = np.random.default_rng(7)
+    points = rng.uniform([0.3, -0.5, 0.2], [1.3, 0.5, 1.0], size=(60, 3))
+    lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    times = np.concatenate([[0.0], np.cumsum(lengths / rng.uniform(0.3, 1.2, len(lengths)))])
+    return WaypointMotion(points, times, False, 0.0)
+
 LEADS_S = 0.03 + np.linspace(0.0, 1.5, 16)
 MOTIONS = {
     "cylinder 0.6 Hz": (HarmonicMotion([1.0, 0, 0.5], [1, 0, 0], 0.7, 0.6, 0.0, 0.0), 40.0),
@@ -33,6 +45,9 @@ MOTIONS = {
                                                   [0.5, 0.5, 0.5]], [0, 1.2, 2.0, 3.1], True, 0.0), 40.0),
     "back-and-forth 14 s": (WaypointMotion([[0.55, 0.6, 0.75], [0.55, -0.6, 0.75], [0.55, 0.6, 0.75]],
                                            [0, 7, 14], True, 0.0), 40.0),
+    "random corners (never repeats)": (_random_corners(), 40.0),
+    "stop and go": (WaypointMotion([[1.2, 0.3, 0.5], [0.7, 0.0, 0.5], [0.7, 0.0, 0.5], [1.0, -0.4, 0.6],
+                                    [1.0, -0.4, 0.6], [1.2, 0.3, 0.5]], [0, 0.5, 2.3, 2.8, 5.1, 5.9], True, 0.0), 40.0),
 }
 
 

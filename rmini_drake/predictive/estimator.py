@@ -65,6 +65,11 @@ SPEED_WINDOW_S = 0.25
 # acceleration bound is at least v^2 / TURN_LENGTH_M (until it has shown its own, larger one).
 TURN_LENGTH_M = 0.7
 ACCEL_WINDOW_S = 1.0
+# Velocity jumps: the change between the mean velocities of two consecutive windows this
+# long (a waypoint corner reverses an obstacle within one sample, which no mean acceleration
+# bounds: a deviation of up to jump x lead time from the constant-velocity line). 0.5 s
+# keeps 5 mm noise to ~4 cm/s of apparent jump.
+JUMP_WINDOW_S = 0.5
 BOUND_WINDOW_S = 10.0  # the learnt speed and acceleration bounds forget what is older than this
 # Smooth filter consistency: exponentially weighted mean of the per-axis normalised
 # innovation squared (weight 1/6 per sample); above this the motion is manoeuvring.
@@ -101,8 +106,10 @@ class Track:
     # early); the bounds are the largest of these within BOUND_WINDOW_S.
     history_speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
     history_accel: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    history_jump: np.ndarray = field(default_factory=lambda: np.zeros(0))
     fastest_mps: float = 0.0  # within BOUND_WINDOW_S
     hardest_mps2: float = 0.0  # within BOUND_WINDOW_S (second difference over ACCEL_WINDOW_S)
+    largest_jump_mps: float = 0.0  # within BOUND_WINDOW_S (velocity change between JUMP_WINDOW_S windows)
     # The smooth filter, its consistency (EW mean of NIS per axis) and how many samples in a row it has been consistent.
     xs: np.ndarray = field(default_factory=lambda: np.zeros(6))
     Ps: np.ndarray = field(default_factory=lambda: np.eye(6))
@@ -134,11 +141,11 @@ def _position_at(times, positions, t):
     return np.array([np.interp(t, times, positions[:, k]) for k in range(3)])
 
 
-def _motion_sample(times, positions) -> tuple[float, float]:
-    """The speed and mean acceleration at the newest sample, from position differences over
-    windows (nan while the history is shorter than the window)."""
+def _motion_sample(times, positions) -> tuple[float, float, float]:
+    """The speed, mean acceleration and velocity jump at the newest sample, from position
+    differences over windows (nan while the history is shorter than the window)."""
     t = times[-1]
-    speed = accel = np.nan
+    speed = accel = jump = np.nan
     if t - times[0] >= SPEED_WINDOW_S:
         speed = float(np.linalg.norm(positions[-1] - _position_at(times, positions, t - SPEED_WINDOW_S))
                       / SPEED_WINDOW_S)
@@ -146,7 +153,11 @@ def _motion_sample(times, positions) -> tuple[float, float]:
         a = (positions[-1] - 2 * _position_at(times, positions, t - ACCEL_WINDOW_S)
              + _position_at(times, positions, t - 2 * ACCEL_WINDOW_S)) / ACCEL_WINDOW_S ** 2
         accel = float(np.linalg.norm(a))
-    return speed, accel
+    if t - times[0] >= 2 * JUMP_WINDOW_S:
+        middle = _position_at(times, positions, t - JUMP_WINDOW_S)
+        dv = (positions[-1] - 2 * middle + _position_at(times, positions, t - 2 * JUMP_WINDOW_S)) / JUMP_WINDOW_S
+        jump = float(np.linalg.norm(dv))
+    return speed, accel, jump
 
 
 def _recent_max(times, values, t) -> float:
@@ -323,13 +334,15 @@ class TrackEstimator:
         keep = track.history_t > sample_time_s - HISTORY_S
         history_t = np.append(track.history_t[keep], sample_time_s)
         history_z = np.vstack([track.history_z[keep], z])
-        speed, accel = _motion_sample(history_t, history_z)
+        speed, accel, jump = _motion_sample(history_t, history_z)
         history_speed = np.append(track.history_speed[keep], speed)
         history_accel = np.append(track.history_accel[keep], accel)
+        history_jump = np.append(track.history_jump[keep], jump)
         track = replace(track, seen=True, t=sample_time_s, x=x, P=P, history_t=history_t, history_z=history_z,
-                        history_speed=history_speed, history_accel=history_accel,
+                        history_speed=history_speed, history_accel=history_accel, history_jump=history_jump,
                         fastest_mps=_recent_max(history_t, history_speed, sample_time_s),
                         hardest_mps2=_recent_max(history_t, history_accel, sample_time_s),
+                        largest_jump_mps=_recent_max(history_t, history_jump, sample_time_s),
                         periodic=periodic, periodic_misses=misses,
                         xs=xs, Ps=Ps, smooth_nis=nis, smooth_consistent=consistent)
         if self.spec.periodic and sample_time_s - track.last_fit_s >= REFIT_PERIOD_S:
@@ -370,6 +383,7 @@ class TrackEstimator:
             velocity=x[3:].copy(), position_std_m=position_std, velocity_std_mps=velocity_std,
             speed_bound_mps=speed_bound,
             accel_bound_mps2=max(spec.min_accel_bound_mps2, 1.5 * track.hardest_mps2, speed_bound ** 2 / TURN_LENGTH_M),
+            jump_bound_mps=1.25 * track.largest_jump_mps,
             base_radius_m=spec.confidence * position_std, confidence=spec.confidence,
             max_speed_mps=spec.max_speed_mps, region=self._region(track),
             periodic=track.periodic)

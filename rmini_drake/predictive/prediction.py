@@ -4,9 +4,12 @@ The obstacle's shape (known from the scene) is placed at `centres(times)`; the p
 claims the true obstacle lies within `radii(times)` of that placement. Two models, each a
 bound under its own assumption, and at every time the tighter one is used:
 
-* constant velocity (Kalman filter): radius = k sigma(tau) + min(a tau^2 / 2, 2 v tau), with
-  a and v the assumed acceleration and speed bounds (the true path cannot leave the
-  constant-velocity line faster than that), tau the lead time;
+* constant velocity (Kalman filter): radius = k sigma(tau) + min(max(a tau^2 / 2, j tau), 2 v tau),
+  with a, j and v the learnt acceleration, velocity-jump and speed bounds (a smooth turn
+  leaves the constant-velocity line as a tau^2 / 2, a sudden one such as a waypoint corner as
+  j tau, and no path leaves it faster than 2 v tau), tau the lead time; where it is tighter,
+  the reach ball instead: within k sigma + v tau of the estimated position (an erratic motion
+  is not worth extrapolating);
 * periodic (learnt from the measurement history when the motion repeats): the (smoothed)
   position one or more periods ago, with radius = confidence x the RMS error of replaying the
   last period from the one before, growing with each period extrapolated.
@@ -81,6 +84,7 @@ class ObstaclePrediction:
     base_radius_m: float  # measurement and estimation uncertainty at zero lead time
     confidence: float  # sigma multiplier
     max_speed_mps: float = 3.0  # no obstacle in the cell moves faster (caps an unknown velocity's spread)
+    jump_bound_mps: float = 0.0  # the largest sudden velocity change to expect (a corner)
     periodic: PeriodicModel | None = None
     # Where it has been lately: representative positions (farthest-point samples of the
     # recent history), for planning routes around its whole sweep. None: not enough history.
@@ -91,17 +95,35 @@ class ObstaclePrediction:
 
     lead_cap_s: float = np.inf  # radii stop growing at this lead time (see ScenePrediction.capped)
 
+    def _line_radii(self, tau: np.ndarray) -> np.ndarray:
+        """Radius of the constant-velocity line's bound at lead times tau."""
+        turn = np.maximum(0.5 * np.minimum(self.accel_bound_mps2, 1e6) * tau ** 2, self.jump_bound_mps * tau)
+        drift = np.minimum(turn, 2.0 * self.speed_bound_mps * tau)
+        # An unknown velocity is still bounded: no obstacle moves faster than max_speed_mps.
+        velocity_error = min(self.confidence * self.velocity_std_mps,
+                             self.max_speed_mps + float(np.linalg.norm(self.velocity)))
+        return self.base_radius_m + velocity_error * tau + drift
+
+    def _reach_radii(self, tau: np.ndarray) -> np.ndarray:
+        """Radius of the ball round the estimated position that the top speed cannot leave."""
+        top_speed = min(self.max_speed_mps, max(self.speed_bound_mps, float(np.linalg.norm(self.velocity))
+                                                + self.confidence * self.velocity_std_mps))
+        return self.base_radius_m + top_speed * tau
+
     def centres_and_radii(self, times) -> tuple[np.ndarray, np.ndarray]:
         times = np.atleast_1d(np.asarray(times, dtype=float))
         if not self.present:
             return np.zeros((len(times), 3)), np.full(len(times), -np.inf)
-        tau = np.minimum(np.maximum(times - self.made_at_s, 0.0), self.lead_cap_s)
-        centres = self.position + np.outer(np.maximum(times - self.made_at_s, 0.0), self.velocity)
-        drift = np.minimum(0.5 * np.minimum(self.accel_bound_mps2, 1e6) * tau ** 2, 2.0 * self.speed_bound_mps * tau)
-        # An unknown velocity is still bounded: no obstacle moves faster than max_speed_mps.
-        velocity_error = min(self.confidence * self.velocity_std_mps,
-                             self.max_speed_mps + float(np.linalg.norm(self.velocity)))
-        radii = self.base_radius_m + velocity_error * tau + drift
+        lead = np.maximum(times - self.made_at_s, 0.0)
+        centres = self.position + np.outer(lead, self.velocity)
+        # Whatever its velocity does, it stays within its top speed x lead time of where it is
+        # (the speed bound, or more while the velocity itself is uncertain): where that ball is
+        # the smaller one (a motion too erratic to extrapolate) it is used. Chosen at the full
+        # lead time, so a capped prediction keeps the same centres.
+        use_reach = self._reach_radii(lead) < self._line_radii(lead)
+        tau = np.minimum(lead, self.lead_cap_s)
+        centres = np.where(use_reach[:, None], self.position, centres)
+        radii = np.where(use_reach, self._reach_radii(tau), self._line_radii(tau))
         if self.periodic is not None:
             p_centres, periods = self.periodic.centres(times)
             periods = np.minimum(periods, np.maximum(1, np.ceil(self.lead_cap_s / self.periodic.period_s)))
@@ -135,12 +157,6 @@ class ScenePrediction:
         against beyond the reaction horizon, where the re-check will look again with fresher
         measurements (and the full radii) before the arm gets there."""
         return ScenePrediction(tuple(dataclasses.replace(p, lead_cap_s=lead_cap_s) for p in self.obstacles))
-
-    def reach_only(self) -> ScenePrediction:
-        """The worst case: each obstacle anywhere its speed bound lets it go from where it was
-        last seen (no velocity, no periodic model). Ranks fallbacks when nothing is safe."""
-        return ScenePrediction(tuple(dataclasses.replace(p, velocity=np.zeros(3), accel_bound_mps2=np.inf,
-                                                         periodic=None) for p in self.obstacles))
 
     def at(self, times) -> tuple[list, np.ndarray]:
         """Per time: one centre (or None: not seen yet) per obstacle, and radii (n_times, n_obstacles)."""

@@ -290,6 +290,35 @@ def test_learnt_bounds_forget_a_fast_past():
     assert error <= radius_later < 0.6 * radius_soon
 
 
+SLOW_SHUTTLE = WaypointMotion([[0.55, 0.6, 0.75], [0.55, -0.6, 0.75], [0.55, 0.6, 0.75]], [0.0, 7.0, 14.0], True, 0.0)
+
+
+def test_an_instant_reversal_raises_the_learnt_jump_bound(estimator):
+    # 0.17 m/s one way, then the other at a corner (7 s): a velocity jump of 0.34 m/s.
+    before = _feed(estimator, SLOW_SHUTTLE, 0.0, 6.5)
+    after = _feed(estimator, SLOW_SHUTTLE, 0.0, 8.5)
+    assert estimator.predict(0, before).jump_bound_mps < 0.15  # noise only
+    assert estimator.predict(0, after).jump_bound_mps > 0.34
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_predictions_across_a_corner_before_any_period_is_known_cover_the_motion(estimator, seed):
+    # The second corner (14 s) is met by the constant-velocity bound alone (no period is
+    # known before two have passed); the first corner taught it the jump. Before the jump
+    # bound, 2.5 % of these missed by up to 1.7 x the radius.
+    track = _feed(estimator, SLOW_SHUTTLE, 0.0, 12.0, seed=seed)
+    times = _times(12.0, 15.0)
+    worst = 0.0
+    for t, z in zip(times[1:], _measure(SLOW_SHUTTLE, times[1:], seed=seed + 10)):
+        track = estimator.ingest(track, t, z)
+        assert track.periodic is None
+        prediction = estimator.predict(0, track)
+        for lead in (0.1, 0.5, 1.0, 1.5):
+            error, radius = _error_and_radius(prediction, SLOW_SHUTTLE, t + lead)
+            worst = max(worst, error / radius)
+    assert worst <= 1.0
+
+
 def test_a_still_obstacle_is_predicted_by_the_smooth_filter():
     # 5 mm noise at 30 Hz: the manoeuvre filter's velocity is ~14 cm/s uncertain, the smooth one ~4 cm/s.
     estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))

@@ -61,7 +61,7 @@ def test_not_seen_has_no_occupancy():
 
 
 def test_capped_radii_stop_growing_at_the_cap():
-    capped = ScenePrediction((_prediction(),)).capped(0.5)
+    capped = ScenePrediction((_prediction(accel_bound_mps2=0.05),)).capped(0.5)
     _, radii = capped.at(2.0 + np.array([0.5, 1.0, 4.0]))
     assert radii[0, 0] == pytest.approx(radii[1, 0])
     assert radii[0, 0] == pytest.approx(radii[2, 0])
@@ -75,22 +75,6 @@ def test_capped_keeps_the_centres():
 def test_capped_radii_below_the_cap_are_unchanged():
     scene = ScenePrediction((_prediction(),))
     assert scene.capped(1.0).at([2.4])[1][0, 0] == pytest.approx(scene.at([2.4])[1][0, 0])
-
-
-def test_reach_only_ignores_the_velocity():
-    worst = ScenePrediction((_prediction(),)).reach_only()
-    np.testing.assert_allclose(worst.at([4.0])[0][0][0], POSITION)
-
-
-def test_reach_only_is_wider_than_the_prediction():
-    scene = ScenePrediction((_prediction(),))
-    times = 2.0 + np.array([0.5, 1.0, 2.0])
-    assert np.all(scene.reach_only().at(times)[1] > scene.at(times)[1])
-
-
-def test_reach_only_drops_the_periodic_model():
-    worst = ScenePrediction((_prediction(periodic=_periodic()),)).reach_only()
-    assert worst.obstacles[0].periodic is None
 
 
 def test_tight_periodic_model_replaces_the_constant_velocity_centre():
@@ -121,3 +105,19 @@ def test_scene_at_gives_one_centre_per_obstacle_and_none_for_unseen():
     assert len(centres) == 3
     assert centres[1][1] is None
     np.testing.assert_allclose(centres[1][0], POSITION + VELOCITY)
+
+
+def test_an_erratic_motion_is_bounded_by_its_reach_not_extrapolated():
+    # Jumps of 1 m/s: the line's bound grows by 1 m/s, faster than the 0.3 m/s speed bound lets
+    # it go anywhere: the ball round where it is (3 sigma + speed bound x lead) is the tighter.
+    erratic = _prediction(jump_bound_mps=1.0)
+    centres, radii = erratic.centres_and_radii([3.0])
+    np.testing.assert_allclose(centres[0], POSITION)
+    assert radii[0] == pytest.approx(0.006 + 0.3 * 1.0)
+
+
+def test_a_velocity_jump_widens_the_line_linearly():
+    # A corner can change the velocity now: after 0.1 s the jump's 2 cm beats 0.5 a tau^2.
+    _, smooth = _prediction().centres_and_radii([2.1])
+    _, cornering = _prediction(jump_bound_mps=0.2).centres_and_radii([2.1])
+    assert cornering[0] - smooth[0] == pytest.approx(0.2 * 0.1 - 0.5 * 0.5 * 0.1 ** 2)
