@@ -626,14 +626,19 @@ class PredictiveCyclePlanner(LeafSystem):
                 bucket = settings.fallback_bucket_s
 
                 def rank(motion, preference):
-                    # Less intrusion into the predicted occupancy (depth x time, summed over every
-                    # obstacle, in 1 mm s steps) first, then later first conflict, then preference.
-                    # (The first-conflict check reuses the distances the intrusion measured.)
+                    # Less intrusion into the predicted occupancy within urgent_s (depth x time,
+                    # summed over every obstacle, in 1 mm s steps) first: there the prediction is
+                    # nearly certain, and far-future uncertainty must not outweigh it (a leg kept
+                    # for least total intrusion drove into a conflict 0.3 s away). Then the
+                    # intrusion over the whole span, later first conflict, preference. (Each
+                    # check reuses the distances measured before it.)
                     distances = {}
+                    near = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m,
+                                                            cache=distances, until_s=t + settings.urgent_s) / 1e-3)
                     intrusion = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m,
                                                                  cache=distances) / 1e-3)
-                    return (-intrusion, np.floor(min(self._clear_until(motion, prediction, distances), 1e6) / bucket),
-                            preference)
+                    return (-near, -intrusion,
+                            np.floor(min(self._clear_until(motion, prediction, distances), 1e6) / bucket), preference)
                 keep_rank = rank(keep_motion, 1)
                 stop_rank = rank(stop_motion, 2)
                 retreat_rank = rank(retreat_motion, 3 if to_origin else 0)
@@ -641,7 +646,8 @@ class PredictiveCyclePlanner(LeafSystem):
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
                     self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "
-                                                f"intrudes least ({-keep_rank[0]:.0f} mm s)"))
+                                                f"intrudes least ({-keep_rank[0]:.0f} mm s within urgent_s, "
+                                                f"{-keep_rank[1]:.0f} in all)"))
                     return None
                 if stop_rank >= retreat_rank:
                     kind = "unsafe_stop"

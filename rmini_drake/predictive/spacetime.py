@@ -186,22 +186,28 @@ class SpaceTimeChecker:
         return self.first_conflict(finer, prediction, margin_m, cache=cache, depth=depth + 1, keys=keys) is None
 
     def intrusion(self, motion: SampledMotion, prediction: ScenePrediction, margin_m: float,
-                  cache: dict | None = None) -> float:
+                  cache: dict | None = None, until_s: float = np.inf) -> float:
         """How far and how long the motion goes into the predicted occupancy (m s, summed over
-        obstacles and samples): 0 for a motion that keeps clear; ranks motions that do not.
-        cache: filled with each sample's distances, in first_conflict's form (key: sample index)."""
+        obstacles and samples up to until_s): 0 for a motion that keeps clear; ranks motions
+        that do not. cache: each sample's distances in first_conflict's form (key: sample
+        index), reused where present and filled where not."""
         centres, needed = self.requirements(motion, prediction, margin_m, allowance=False)
         if needed.shape[1] == 0 or len(motion.times) < 2:
             return 0.0
         dt = np.diff(motion.times, append=motion.times[-1])
         total = 0.0
         for k in range(len(motion.times)):
+            if motion.times[k] > until_s:
+                break
             present = np.array([c is not None for c in centres[k]])
             if not present.any() or dt[k] <= 0:
                 continue
-            d = self.distances(motion.qs[k], centres[k])
-            if cache is not None:
-                cache[k] = (centres[k], d)
+            if cache is not None and k in cache:
+                d = cache[k][1]
+            else:
+                d = self.distances(motion.qs[k], centres[k])
+                if cache is not None:
+                    cache[k] = (centres[k], d)
             total += float(np.sum(np.maximum(0.0, np.where(present, np.minimum(needed[k], 10.0) - d, 0.0)))) * dt[k]
         return total
 

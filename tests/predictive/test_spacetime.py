@@ -251,3 +251,14 @@ def test_finer_samples_are_cached_and_give_the_same_answer(dut):
     again = dut.first_conflict(hold, prediction, 0.0, cache=cache)
     assert fresh == first == again
     assert dut.queries - before < len(hold.times)
+
+
+def test_intrusion_until_a_time_counts_only_what_comes_before_it(dut):
+    # The approaching cylinder reaches the parked arm after more than a second.
+    hold = dut.hold(HOME, 0.0, 3.0)
+    distances = {}
+    assert dut.intrusion(hold, APPROACHING, MARGIN_M, cache=distances, until_s=0.5) == 0.0
+    total = dut.intrusion(hold, APPROACHING, MARGIN_M, cache=distances)
+    assert total > 0.0
+    # The distances measured for the first half-second are reused, and agree with a fresh count.
+    assert total == pytest.approx(dut.intrusion(hold, APPROACHING, MARGIN_M))
