@@ -22,6 +22,9 @@ rows:
   - label: noisy, late, dropped
     scenario: motion_noisy_late.yaml
     baseline: obstacle-free
+  - label: wandering ball (never repeats)
+    scenario: motion_wandering.yaml
+    baseline: obstacle-free
   - label: two obstacles (paper scene)
     scenario: two_moving_obstacles.yaml
     set: [planning.mode=predictive, planning.latency=measured, perception.noise_std_m=0.005, perception.latency_s=0.03]
