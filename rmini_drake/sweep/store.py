@@ -1,7 +1,7 @@
 """The sweep folder: `trials/<id>/` per trial; `summary.json` (written last) marks it done.
 
     DIR/trials/<id>/trial.json         what the trial is (overrides, seed, group) and who ran it
-    DIR/trials/<id>/legs.json.gz, timeseries.csv.gz   the run's own result files
+    DIR/trials/<id>/legs.json.gz, events.json.gz, timeseries.csv.gz   the run's own result files
     DIR/trials/<id>/summary.json       the run's summary: present = done (written atomically, last)
     DIR/trials/<id>/failed.json        the error of the last failed attempt (retried by a rerun)
 

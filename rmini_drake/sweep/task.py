@@ -71,6 +71,6 @@ def run_trial(trial, timeout_s: float | None = None) -> dict:
             raise TrialFailed(f"exit {completed.returncode}: {last}")
         summary = json.loads((output / "summary.json").read_text())
         files = {name: gzip.compress((output / name).read_bytes())
-                 for name in ("legs.json", "timeseries.csv", "replay.html") if (output / name).is_file()}
+                 for name in ("legs.json", "events.json", "timeseries.csv", "replay.html") if (output / name).is_file()}
     return {"summary": summary, "files": files, "worker": f"{socket.gethostname()}:{os.getpid()}",
             "wall_s": time.perf_counter() - began, "cpu_s": cpu_s}

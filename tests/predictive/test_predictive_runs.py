@@ -44,6 +44,12 @@ def test_a_minute_of_the_literal_cylinder_with_noisy_late_measurements_has_no_co
     assert summary["collided"] is False
     assert summary["min_clearance_m"] > 0
     assert summary["legs_completed"] >= 2
+    # events.json says what the planner decided when and why: one entry per counted reaction.
+    events = json.loads((tmp_path / "run" / "events.json").read_text())
+    kinds = [e["kind"] for e in events]
+    assert kinds.count("retreat") + kinds.count("unsafe_retreat") == summary["retreats"]
+    assert kinds.count("replan") == summary["replans"]
+    assert all(e["detail"] and e["time_s"] <= 60.0 for e in events)
 
 
 @pytest.mark.parametrize("setting, fragments", [
