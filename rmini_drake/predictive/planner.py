@@ -603,8 +603,18 @@ class PredictiveCyclePlanner(LeafSystem):
                 self.metrics.replan_walls.append(time.perf_counter() - began)
                 return None
             kind = "unsafe_retreat"
+        surprise_retreat = kind == "unsafe_retreat"
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q)
+            # When the retreat leaves is known only to within one reaction guess (a slow tick
+            # under load re-times it from a later brake point): it must clear the obstacles for
+            # every start in that window, not just two (one timed to cross ahead of a box and one
+            # timed to pass behind it both cleared; a start between them was hit). Checked at the
+            # window's middle, each moving sample keeping also how far the obstacles travel in
+            # half the window (d(q, c') >= d(q, c) - |c' - c|).
+            window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction, guess)
+            if safe and self._checker.first_conflict(window_motion, prediction, window_margins) is not None:
+                safe = False
             kind = "retreat" if safe else "unsafe_retreat"
             if not safe:
                 # Nothing is predicted safe. Rank keeping the current command, stopping and the
@@ -622,10 +632,12 @@ class PredictiveCyclePlanner(LeafSystem):
                                                                              horizon_end))
                 retreat_motion = self._concat(prefix_motion, self._checker.sample(
                     JointCommandTrajectory(retreat), stop.stop_time_s, horizon_end))
+                window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction, guess,
+                                                                   until=horizon_end)
                 to_origin = s.origin_q is not None and np.allclose(retreat[-1].q_hold, s.origin_q)
                 bucket = settings.fallback_bucket_s
 
-                def rank(motion, preference):
+                def rank(motion, preference, margins=settings.react_margin_m):
                     # Less intrusion into the predicted occupancy within urgent_s (depth x time,
                     # summed over every obstacle, in 1 mm s steps) first: there the prediction is
                     # nearly certain, and far-future uncertainty must not outweigh it (a leg kept
@@ -633,15 +645,16 @@ class PredictiveCyclePlanner(LeafSystem):
                     # intrusion over the whole span, later first conflict, preference. (Each
                     # check reuses the distances measured before it.)
                     distances = {}
-                    near = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m,
-                                                            cache=distances, until_s=t + settings.urgent_s) / 1e-3)
-                    intrusion = np.round(self._checker.intrusion(motion, prediction, settings.react_margin_m,
-                                                                 cache=distances) / 1e-3)
-                    return (-near, -intrusion,
-                            np.floor(min(self._clear_until(motion, prediction, distances), 1e6) / bucket), preference)
+                    near = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances,
+                                                            until_s=t + settings.urgent_s) / 1e-3)
+                    intrusion = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances) / 1e-3)
+                    conflict = self._checker.first_conflict(motion, prediction, margins, cache=distances)
+                    until = np.inf if conflict is None else conflict.time_s
+                    return (-near, -intrusion, np.floor(min(until, 1e6) / bucket), preference)
                 keep_rank = rank(keep_motion, 1)
                 stop_rank = rank(stop_motion, 2)
-                retreat_rank = rank(retreat_motion, 3 if to_origin else 0)
+                retreat_rank = min(rank(retreat_motion, 3 if to_origin else 0),
+                                   rank(window_motion, 3 if to_origin else 0, window_margins))
                 if keep_rank >= max(stop_rank, retreat_rank):
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
@@ -669,7 +682,11 @@ class PredictiveCyclePlanner(LeafSystem):
             t_eff = t + latency
             stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
             prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
-            if kind in ("retreat", "unsafe_retreat") and retreat:
+            # A retreat judged for starts up to one guess late is re-timed if it starts within
+            # that; later, its timing was never judged (a slow ranking, after quick reactions
+            # set the guess): brake and decide again. A surprise's retreat (back to where the
+            # arm was parked, nothing foreseeable) goes regardless.
+            if kind in ("retreat", "unsafe_retreat") and retreat and (surprise_retreat or latency <= 2 * guess):
                 retreat = straight_segments([stop.stop_q, retreat[-1].q_hold], stop.stop_time_s, self._full_v,
                                             self._brake_a)
             else:
@@ -696,6 +713,33 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.stops += 1
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
+
+    def _start_window(self, stop, prefix_motion, retreat: list, prediction, window_s: float, until: float = -np.inf):
+        """The retreat leaving half of window_s late (after the prefix, parked at the stop until
+        then; parked at its refuge for hold_horizon_s, or until `until`), and per-sample margins:
+        react_margin plus, where the arm moves, how far each obstacle's predicted centre travels
+        in half the window either way."""
+        half = 0.5 * window_s
+        start = stop.stop_time_s + half
+        moving = self._checker.sample(JointCommandTrajectory(_shift(retreat, half)), start, retreat[-1].t1 + half)
+        end = max(until, moving.times[-1] + self._settings.hold_horizon_s)
+        parked = self._checker.hold(retreat[-1].q_hold, moving.times[-1], end)
+        motion = self._concat(self._concat(self._concat(prefix_motion, self._checker.hold(
+            stop.stop_q, stop.stop_time_s, start)), moving), parked)
+        margins = np.full(len(motion.times), self._settings.react_margin_m)
+        first = len(motion.times) - len(moving.times) - len(parked.times)
+        times = moving.times
+        travel = np.zeros(len(times))
+        before, _ = prediction.at(times - half)
+        at, _ = prediction.at(times)
+        after, _ = prediction.at(times + half)
+        for k in range(len(times)):
+            for b, c, a in zip(before[k], at[k], after[k]):
+                if c is not None:
+                    travel[k] = max(travel[k], np.linalg.norm(c - b) if b is not None else 0.0,
+                                    np.linalg.norm(a - c) if a is not None else 0.0)
+        margins[first:first + len(times)] += travel
+        return motion, margins
 
     def _surprised(self, t: float, prediction, q) -> bool:
         """Some obstacle's predicted radius one reaction horizon ahead exceeds its distance
