@@ -258,3 +258,29 @@ def test_mode_status_counts_reactions(setting):
     _run(dut, _still(BLOCKER_AHEAD, made_at=1.0), 1.1, simulator=simulator)
     replans, retreats, stops, _ = dut.GetOutputPort("mode_status").Eval(simulator.get_context())
     assert replans + retreats + stops >= 1
+
+
+def test_a_retreat_is_judged_over_its_start_window_with_the_obstacles_travel_in_it(setting):
+    # A retreat that may start anywhere in a 0.2 s window, next to an obstacle moving at
+    # 0.5 m/s: checked 0.1 s late, each sample where the arm moves keeps another 5 cm
+    # (0.5 m/s x 0.1 s); where it is at rest it keeps the react margin only.
+    from rmini_drake.predictive.reactions import brake, straight_segments
+    _, problem = setting
+    dut = _dut(setting)
+    description = problem.ik.kinematics.description
+    stop = brake(problem.start_q, np.zeros(6), 2.0, description.acceleration_limits)
+    retreat = straight_segments([stop.stop_q, problem.goal_q], stop.stop_time_s, description.velocity_limits,
+                                description.acceleration_limits)
+    moving = ScenePrediction((ObstaclePrediction(0, True, 2.0, np.array([1.2, 0.0, 0.5]), np.array([0.0, 0.5, 0.0]),
+                                                 0.003, 0.01, 0.6, 0.2, 0.01, 3.0),))
+    prefix = dut._checker.hold(stop.stop_q, 2.0, 2.0)
+    motion, margins = dut._start_window(stop, prefix, retreat, moving, 0.2)
+    react = dut._settings.react_margin_m
+    arm_moves = np.concatenate([motion.arm_step_m, [0.0]]) > 0
+    assert arm_moves.any()
+    np.testing.assert_allclose(margins[arm_moves], react + 0.05, atol=1e-6)
+    assert margins[0] == react and margins[-1] == react
+    # It leaves half the window late and is parked at its refuge for the hold horizon after.
+    leaves = motion.times[np.argmax(arm_moves)]
+    assert leaves == pytest.approx(retreat[0].t0 + 0.1, abs=0.06)
+    assert motion.times[-1] == pytest.approx(retreat[-1].t1 + 0.1 + dut._settings.hold_horizon_s)
