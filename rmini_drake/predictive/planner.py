@@ -613,7 +613,7 @@ class PredictiveCyclePlanner(LeafSystem):
             # window's middle, each moving sample keeping also how far the obstacles travel in
             # half the window (d(q, c') >= d(q, c) - |c' - c|).
             window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction, guess)
-            if safe and self._checker.first_conflict(window_motion, prediction, window_margins) is not None:
+            if safe and self._clear_until(window_motion, prediction, margin_m=window_margins) < np.inf:
                 safe = False
             kind = "retreat" if safe else "unsafe_retreat"
             if not safe:
@@ -632,8 +632,9 @@ class PredictiveCyclePlanner(LeafSystem):
                                                                              horizon_end))
                 retreat_motion = self._concat(prefix_motion, self._checker.sample(
                     JointCommandTrajectory(retreat), stop.stop_time_s, horizon_end))
-                window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction, guess,
-                                                                   until=horizon_end)
+                if window_motion.times[-1] < horizon_end:  # ranked over the same span as the others
+                    window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction,
+                                                                       guess, until=horizon_end)
                 to_origin = s.origin_q is not None and np.allclose(retreat[-1].q_hold, s.origin_q)
                 bucket = settings.fallback_bucket_s
 
@@ -648,8 +649,7 @@ class PredictiveCyclePlanner(LeafSystem):
                     near = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances,
                                                             until_s=t + settings.urgent_s) / 1e-3)
                     intrusion = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances) / 1e-3)
-                    conflict = self._checker.first_conflict(motion, prediction, margins, cache=distances)
-                    until = np.inf if conflict is None else conflict.time_s
+                    until = self._clear_until(motion, prediction, distances, margins)
                     return (-near, -intrusion, np.floor(min(until, 1e6) / bucket), preference)
                 keep_rank = rank(keep_motion, 1)
                 stop_rank = rank(stop_motion, 2)
@@ -750,10 +750,12 @@ class PredictiveCyclePlanner(LeafSystem):
         now = self._checker.distances(q, centres[0])
         return bool(np.any(np.isfinite(radii[1]) & (radii[1] > SURPRISE_RADIUS_M) & (now < radii[1])))
 
-    def _clear_until(self, motion: SampledMotion, prediction, cache: dict | None = None) -> float:
-        """When the motion first comes within react_margin of the predicted occupancy (inf: never).
+    def _clear_until(self, motion: SampledMotion, prediction, cache: dict | None = None, margin_m=None) -> float:
+        """When the motion first comes within react_margin (or margin_m: one, or one per sample)
+        of the predicted occupancy (inf: never).
         cache: distances already measured on these samples (SpaceTimeChecker.first_conflict's)."""
-        conflict = self._checker.first_conflict(motion, prediction, self._settings.react_margin_m, cache=cache)
+        margin_m = self._settings.react_margin_m if margin_m is None else margin_m
+        conflict = self._checker.first_conflict(motion, prediction, margin_m, cache=cache)
         return np.inf if conflict is None else conflict.time_s
 
     @staticmethod

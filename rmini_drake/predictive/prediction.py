@@ -120,10 +120,13 @@ class ObstaclePrediction:
         # (the speed bound, or more while the velocity itself is uncertain): where that ball is
         # the smaller one (a motion too erratic to extrapolate) it is used. Chosen at the full
         # lead time, so a capped prediction keeps the same centres.
-        use_reach = self._reach_radii(lead) < self._line_radii(lead)
-        tau = np.minimum(lead, self.lead_cap_s)
+        reach, line = self._reach_radii(lead), self._line_radii(lead)
+        use_reach = reach < line
+        if np.isfinite(self.lead_cap_s):
+            tau = np.minimum(lead, self.lead_cap_s)
+            reach, line = self._reach_radii(tau), self._line_radii(tau)
         centres = np.where(use_reach[:, None], self.position, centres)
-        radii = np.where(use_reach, self._reach_radii(tau), self._line_radii(tau))
+        radii = np.where(use_reach, reach, line)
         if self.periodic is not None:
             p_centres, periods = self.periodic.centres(times)
             periods = np.minimum(periods, np.maximum(1, np.ceil(self.lead_cap_s / self.periodic.period_s)))

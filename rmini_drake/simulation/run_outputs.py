@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +47,21 @@ REACTION_MARKS = {("replan",): ("tab:purple", "replan"),
                   ("retreat", "unsafe_retreat"): ("tab:green", "retreat")}
 
 
+def planner_events(sim) -> list | None:
+    """The predictive planner's decisions as (time, kind, detail), or None for a planner that keeps none."""
+    metrics = getattr(sim.planner, "metrics", None)
+    return None if metrics is None else list(metrics.events)
+
+
+def write_events(sim, path: Path) -> None:
+    """events.json: each decision of the predictive planner with its time and reason (nothing
+    for a planner that keeps none)."""
+    events = planner_events(sim)
+    if events is not None:
+        path.write_text(json.dumps([{"time_s": round(float(when), 4), "kind": kind, "detail": detail}
+                                    for when, kind, detail in events], indent=1) + "\n")
+
+
 def write_joint_plot(sim, context, path: Path, until_s: float, summary) -> None:
     """Joints over time (commanded and measured), obstacle presence and proximity shaded (Fig. 9)."""
     import matplotlib
@@ -54,8 +70,7 @@ def write_joint_plot(sim, context, path: Path, until_s: float, summary) -> None:
 
     header, rows = collect_timeseries(sim, context, until_s)
     t = rows[:, 0]
-    metrics = getattr(sim.planner, "metrics", None)  # the predictive planner's record of its reactions
-    reactions = list(metrics.events) if metrics is not None else []
+    reactions = planner_events(sim) or []
     fig, axes = plt.subplots(6, 1, figsize=(11, 10), sharex=True)
     clearance = rows[:, header.index("clearance_min_m")]
     near = np.isfinite(clearance) & (clearance < 0.15)

@@ -28,7 +28,7 @@ from rmini_drake.planning.start_state import escape_path
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
 from rmini_drake.simulation.collision_cause import collision_cause
 from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
-from rmini_drake.simulation.run_outputs import write_joint_plot, write_timeseries
+from rmini_drake.simulation.run_outputs import write_events, write_joint_plot, write_timeseries
 from rmini_drake.station import make_station
 
 CHUNK_S = 0.1  # simulate in chunks: progress bar updates and the stop-on-collision check
@@ -298,11 +298,7 @@ def _write_outputs(sim: SimulationDiagram, context, summary: RunSummary, planner
             (staging / "replay.html").write_text(sim.meshcat.StaticHtml())
         legs = [dataclasses.asdict(leg) for leg in planner_state.log]
         (staging / "legs.json").write_text(json.dumps(legs, indent=1, default=_json_default) + "\n")
-        metrics = getattr(sim.planner, "metrics", None)
-        if metrics is not None:  # the predictive planner's decisions: what it did when, and why
-            events = [{"time_s": round(float(when), 4), "kind": kind, "detail": detail}
-                      for when, kind, detail in metrics.events]
-            (staging / "events.json").write_text(json.dumps(events, indent=1) + "\n")
+        write_events(sim, staging / "events.json")
         summary.wall_time_breakdown_s["write_outputs"] = time.perf_counter() - write_began
         summary.wall_time_s = time.perf_counter() - began
         summary.real_time_factor = summary.duration_run_s / max(summary.wall_time_s, 1e-9)
