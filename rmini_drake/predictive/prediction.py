@@ -163,11 +163,18 @@ class ScenePrediction:
 
     def at(self, times) -> tuple[list, np.ndarray]:
         """Per time: one centre (or None: not seen yet) per obstacle, and radii (n_times, n_obstacles)."""
+        centres, radii = self.at_arrays(times)
+        present = [p.present for p in self.obstacles]
+        per_time = [[c if seen else None for c, seen in zip(row, present)] for row in centres]
+        return per_time, radii
+
+    def at_arrays(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """Centres (n_times, n_obstacles, 3; NaN for an obstacle not seen yet) and radii (n_times, n_obstacles)."""
         times = np.atleast_1d(np.asarray(times, dtype=float))
-        centres, radii = [], []
-        for p in self.obstacles:
-            c, r = p.centres_and_radii(times)
-            centres.append(c if p.present else None)
-            radii.append(r)
-        per_time = [[None if c is None else c[i] for c in centres] for i in range(len(times))]
-        return per_time, (np.stack(radii, axis=1) if radii else np.zeros((len(times), 0)))
+        centres = np.full((len(times), len(self.obstacles), 3), np.nan)
+        radii = np.zeros((len(times), len(self.obstacles)))
+        for j, p in enumerate(self.obstacles):
+            c, radii[:, j] = p.centres_and_radii(times)
+            if p.present:
+                centres[:, j] = c
+        return centres, radii

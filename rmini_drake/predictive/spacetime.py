@@ -40,9 +40,10 @@ class SampledMotion:
     arm_step_m: np.ndarray  # bound on any arm point's motion from sample k to k + 1 (len n - 1)
     evaluate: object = None  # q(t) at any time (for refining near misses), or None
     shift: float = 0.0  # evaluate(t - shift) gives q(t)
+    at_rest: bool = False  # every sample holds the same joints
 
     def shifted(self, dt: float) -> SampledMotion:
-        return SampledMotion(self.times + dt, self.qs, self.arm_step_m, self.evaluate, self.shift + dt)
+        return SampledMotion(self.times + dt, self.qs, self.arm_step_m, self.evaluate, self.shift + dt, self.at_rest)
 
     def q_at(self, t: float) -> np.ndarray:
         return np.asarray(self.evaluate(t - self.shift), dtype=float)
@@ -82,7 +83,8 @@ class SpaceTimeChecker:
 
     def _sampled(self, times: np.ndarray, evaluate, shift: float = 0.0) -> SampledMotion:
         qs = np.array([evaluate(s - shift) for s in times])
-        return SampledMotion(times, qs, self.arm_steps(qs), evaluate, shift)
+        steps = self.arm_steps(qs)
+        return SampledMotion(times, qs, steps, evaluate, shift, at_rest=not np.any(steps))
 
     def distances(self, q, centres) -> np.ndarray:
         """Arm-obstacle clearances with each obstacle at the given centre (None: absent)."""
@@ -100,29 +102,65 @@ class SpaceTimeChecker:
     def hold(self, q, t0: float, t1: float) -> SampledMotion:
         times = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / MAX_SAMPLE_DT_S)) + 1))
         q = np.asarray(q, dtype=float)
-        return SampledMotion(times, np.tile(q, (len(times), 1)), np.zeros(len(times) - 1), lambda _t: q)
+        return SampledMotion(times, np.tile(q, (len(times), 1)), np.zeros(len(times) - 1), lambda _t: q, at_rest=True)
 
     def requirements(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                      allowance: bool = True):
-        """Predicted centres per sample and the clearance each sample must show (n_samples, n_obstacles).
-        margin_m: one margin, or one per sample."""
-        centres, radii = prediction.at(motion.times)
+        """Predicted centres per sample (n_samples, n_obstacles, 3; NaN: not seen yet) and the
+        clearance each sample must show (n_samples, n_obstacles). margin_m: one margin, or one per sample."""
+        centres, needed, bare = self._requirements(motion, prediction, margin_m)
+        return centres, (needed if allowance else bare)
+
+    def _requirements(self, motion: SampledMotion, prediction: ScenePrediction, margin_m):
+        """Centres, the clearance each sample must show with the between-samples allowance, and without it."""
+        centres, radii = prediction.at_arrays(motion.times)
         n, m = radii.shape
         if m == 0:
-            return centres, radii
+            return centres, radii, radii
         margin_m = np.asarray(margin_m, dtype=float)
         if margin_m.ndim == 1:
             margin_m = margin_m[:, None]
-        if not allowance:
-            return centres, radii + margin_m
+        bare = radii + margin_m
         step = np.zeros((n, m))
-        for j in range(m):
-            c = np.array([np.zeros(3) if row[j] is None else row[j] for row in centres])
-            step[:-1, j] = motion.arm_step_m + np.linalg.norm(np.diff(c, axis=0), axis=1)
+        if n > 1:
+            step[:-1] = motion.arm_step_m[:, None] + np.linalg.norm(np.diff(np.nan_to_num(centres), axis=0), axis=2)
         allowance = 0.5 * np.maximum(step, np.vstack([np.zeros((1, m)), step[:-1]]))
         later, earlier = np.vstack([radii[1:], radii[-1:]]), np.vstack([radii[:1], radii[:-1]])
         neighbour = np.maximum(radii, np.maximum(later, earlier))
-        return centres, neighbour + margin_m + allowance
+        return centres, neighbour + margin_m + allowance, bare
+
+    @staticmethod
+    def _placed(row: np.ndarray) -> list:
+        """One sample's centres as the distance query takes them (None: not seen yet)."""
+        return [None if np.isnan(c[0]) else c for c in row]
+
+    def _query(self, q, row: np.ndarray) -> np.ndarray:
+        self.queries += 1
+        return self._distances.distances(q, self._placed(row))
+
+    def _certified(self, reference, q, row, needed) -> bool:
+        """Whether a sample already measured (reference: joints, centres, distances) proves this
+        one clear: d(q', c') >= d(q, c) - (how far any arm point moves from q to q') - |c' - c|.
+        Far from the obstacles most samples of a motion need no query of their own."""
+        if reference is None:
+            return False
+        q_ref, c_ref, d_ref = reference
+        arm = float(self._bounds @ np.abs(q - q_ref))
+        bound = d_ref - arm - np.linalg.norm(row - c_ref, axis=1)  # NaN where either is unseen
+        seen = ~np.isnan(row[:, 0])
+        return bool(np.all(~seen | (bound >= needed)))
+
+    @staticmethod
+    def _cache_certified(cache: dict, keys: list, centres: np.ndarray, needed: np.ndarray, seen: np.ndarray):
+        """Per sample: a cached distance (same joints, other obstacle centres) proves it clear."""
+        held = [i for i, key in enumerate(keys) if key in cache]
+        certified = np.zeros(len(keys), dtype=bool)
+        if held:
+            ref_c = np.array([cache[keys[i]][0] for i in held])
+            ref_d = np.array([cache[keys[i]][1] for i in held])
+            bound = ref_d - np.linalg.norm(centres[held] - ref_c, axis=2)  # NaN (fails) where either is unseen
+            certified[held] = np.all(~seen[held] | (bound >= needed[held]), axis=1)
+        return certified
 
     def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                        cache: dict | None = None, order: list[int] | None = None, depth: int = 0,
@@ -136,33 +174,45 @@ class SpaceTimeChecker:
         index), naming the joint sample it holds; order: sample indices to try first (where a similar
         motion failed), so a failing motion is usually rejected after one query.
         """
-        centres, needed = self.requirements(motion, prediction, margin_m)
+        centres, needed, bare = self._requirements(motion, prediction, margin_m)
+        n = len(motion.times)
         if needed.shape[1] == 0:
             return None
-        bare = self.requirements(motion, prediction, margin_m, allowance=False)[1]
-        indices = list(range(len(motion.times)))
+        if motion.at_rest and n:
+            # One pose throughout: each measured distance bounds every other sample's through
+            # how far the obstacle moved (d(q, c') >= d(q, c) - |c' - c|), so all samples share
+            # one cache entry and an arm far from the obstacle needs a query or two, not one per sample.
+            keys = [("at_rest", motion.qs[0].tobytes())] * n
+            cache = {} if cache is None else cache
+        keys = list(range(n)) if keys is None else keys
+        seen = ~np.isnan(centres[:, :, 0])
+        # Samples with nothing to check, or proved clear by a cached distance, are skipped at once.
+        skip = ~np.any(seen & np.isfinite(needed), axis=1)
+        if cache:
+            skip |= self._cache_certified(cache, keys, centres, needed, seen)
+        reference = None  # the last sample measured here
+        indices = list(range(n))
         if order:
-            first = [k for k in order if 0 <= k < len(indices)]
+            first = [k for k in order if 0 <= k < n]
             indices = first + [k for k in indices if k not in set(first)]
         for k in indices:
-            if not np.any(np.isfinite(needed[k]) & (needed[k] > -np.inf)):
+            if skip[k]:
                 continue
-            present = [c is not None for c in centres[k]]
-            key = k if keys is None else keys[k]
-            if cache is not None and key in cache:
-                ref_centres, ref_d = cache[key]
-                moved = np.array([0.0 if c is None or r is None else np.linalg.norm(c - r)
-                                  for c, r in zip(centres[k], ref_centres)])
-                if np.all((ref_d - moved >= needed[k]) | ~np.array(present)):
+            key = keys[k]
+            if cache is not None and key in cache:  # (filled by this check since the pre-pass)
+                ref_c, ref_d = cache[key]
+                if np.all(~seen[k] | (ref_d - np.linalg.norm(centres[k] - ref_c, axis=1) >= needed[k])):
                     continue
-            d = self._distances.distances(motion.qs[k], centres[k])
-            self.queries += 1
+            if self._certified(reference, motion.qs[k], centres[k], needed[k]):
+                continue
+            d = self._query(motion.qs[k], centres[k])
+            reference = (motion.qs[k], centres[k], d)
             if cache is not None:
                 cache[key] = (centres[k], d)
-            slack = np.where(present, d - needed[k], np.inf)
+            slack = np.where(seen[k], d - needed[k], np.inf)
             j = int(np.argmin(slack))
             if slack[j] < 0:
-                if np.all(np.where(present, d - bare[k], np.inf) >= 0) and motion.evaluate is not None \
+                if np.all(np.where(seen[k], d - bare[k], np.inf) >= 0) and motion.evaluate is not None \
                         and depth < MAX_REFINEMENTS \
                         and self._refined_clear(motion, k, prediction, _margin_around(margin_m, k), depth,
                                                 cache, key):
@@ -194,21 +244,26 @@ class SpaceTimeChecker:
         centres, needed = self.requirements(motion, prediction, margin_m, allowance=False)
         if needed.shape[1] == 0 or len(motion.times) < 2:
             return 0.0
+        needed = np.minimum(needed, 10.0)
+        seen = ~np.isnan(centres[:, :, 0])
         dt = np.diff(motion.times, append=motion.times[-1])
         total = 0.0
+        reference = None
         for k in range(len(motion.times)):
             if motion.times[k] > until_s:
                 break
-            present = np.array([c is not None for c in centres[k]])
-            if not present.any() or dt[k] <= 0:
+            if not seen[k].any() or dt[k] <= 0:
                 continue
             if cache is not None and k in cache:
                 d = cache[k][1]
+            elif self._certified(reference, motion.qs[k], centres[k], needed[k]):
+                continue  # clear of what it needs: no intrusion
             else:
-                d = self.distances(motion.qs[k], centres[k])
+                d = self._query(motion.qs[k], centres[k])
                 if cache is not None:
                     cache[k] = (centres[k], d)
-            total += float(np.sum(np.maximum(0.0, np.where(present, np.minimum(needed[k], 10.0) - d, 0.0)))) * dt[k]
+            reference = (motion.qs[k], centres[k], d)
+            total += float(np.sum(np.maximum(0.0, np.where(seen[k], needed[k] - d, 0.0)))) * dt[k]
         return total
 
     def min_slack(self, motion: SampledMotion, prediction: ScenePrediction) -> float:
@@ -216,12 +271,11 @@ class SpaceTimeChecker:
         centres, needed = self.requirements(motion, prediction, 0.0)
         if needed.shape[1] == 0:
             return np.inf
+        seen = ~np.isnan(centres[:, :, 0])
         worst = np.inf
         for k in range(len(motion.times)):
-            present = np.array([c is not None for c in centres[k]])
-            if not present.any():
+            if not seen[k].any():
                 continue
-            d = self._distances.distances(motion.qs[k], centres[k])
-            self.queries += 1
-            worst = min(worst, float(np.min(np.where(present, d - needed[k], np.inf))))
+            d = self._query(motion.qs[k], centres[k])
+            worst = min(worst, float(np.min(np.where(seen[k], d - needed[k], np.inf))))
         return worst

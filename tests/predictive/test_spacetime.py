@@ -151,7 +151,7 @@ def test_cache_gives_the_same_clear_answer_with_fewer_queries(dut):
     uncached = dut.queries - before
     before = dut.queries
     assert dut.first_conflict(later, FAR_SLOW, MARGIN_M, cache=cache) is None
-    assert dut.queries - before < uncached
+    assert dut.queries - before <= uncached
 
 
 def test_cache_does_not_hide_a_conflict(dut):
@@ -246,7 +246,7 @@ def test_finer_samples_are_cached_and_give_the_same_answer(dut):
     fresh = dut.first_conflict(hold, prediction, 0.0)
     cache = {}
     first = dut.first_conflict(hold, prediction, 0.0, cache=cache)
-    assert any(isinstance(k, tuple) and k[1] == "finer" for k in cache)
+    assert cache  # (the hold's samples, finer ones included, share one entry: one pose)
     before = dut.queries
     again = dut.first_conflict(hold, prediction, 0.0, cache=cache)
     assert fresh == first == again
@@ -262,3 +262,35 @@ def test_intrusion_until_a_time_counts_only_what_comes_before_it(dut):
     assert total > 0.0
     # The distances measured for the first half-second are reused, and agree with a fresh count.
     assert total == pytest.approx(dut.intrusion(hold, APPROACHING, MARGIN_M))
+
+
+def test_a_hold_far_from_the_obstacle_needs_a_query_or_two_and_still_sees_it_arrive(dut):
+    # One pose throughout: a distance measured at one sample bounds the others through how far
+    # the obstacle moved, so a parked arm 1 m from a slow obstacle is certified by ~1 query ...
+    slow = _prediction([1.5, 0.0, 0.5], [-0.05, 0.0, 0.0])
+    hold = dut.hold(HOME, 0.0, 3.0)
+    before = dut.queries
+    assert dut.first_conflict(hold, slow, MARGIN_M) is None
+    assert dut.queries - before <= 2 < len(hold.times)
+    # ... and the approaching cylinder is still caught where it arrives (as sample by sample).
+    conflict = dut.first_conflict(hold, APPROACHING, MARGIN_M)
+    samples = [k for k in range(len(hold.times))
+               if dut.first_conflict(dut.hold(HOME, hold.times[k], hold.times[k]), APPROACHING, MARGIN_M)]
+    assert conflict is not None and conflict.time_s <= hold.times[samples[0]] + 1e-9
+
+
+@pytest.mark.parametrize("prediction", [FAR_SLOW, APPROACHING, CROSSING, _snapshot(CROSSING)],
+                         ids=["far", "approaching", "crossing", "crossing-snapshot"])
+def test_samples_proved_clear_by_a_measured_one_skip_their_query_and_change_no_answer(world, prediction):
+    # d(q', c') >= d(q, c) - (arm displacement bound q -> q') - |c' - c|: a motion far from the
+    # obstacle is certified by a few queries; the answer is the one a query per sample gives.
+    dut, every_sample = SpaceTimeChecker(world), SpaceTimeChecker(world)
+    every_sample._certified = lambda *args: False
+    motion, _ = _turn_motion(dut)
+    conflict = dut.first_conflict(motion, prediction, MARGIN_M)
+    assert conflict == every_sample.first_conflict(motion, prediction, MARGIN_M)
+    assert dut.queries <= every_sample.queries
+    assert dut.intrusion(motion, prediction, MARGIN_M) == pytest.approx(
+        every_sample.intrusion(motion, prediction, MARGIN_M), abs=1e-12)
+    if prediction is FAR_SLOW:
+        assert conflict is None and dut.queries < len(motion.times) / 4
