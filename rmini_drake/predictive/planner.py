@@ -325,7 +325,7 @@ class PredictiveCyclePlanner(LeafSystem):
         parked = self._checker.hold(command.final_position, start, start + settings.hold_horizon_s)
         times += list(parked.times[1:])
         qs += [command.final_position] * (len(parked.times) - 1)
-        keys += [("parked", k) for k in range(1, len(parked.times))]
+        keys += [("parked",)] * (len(parked.times) - 1)  # one pose: one entry bounds them all (spacetime)
         qs = np.array(qs)
         steps = self._checker.arm_steps(qs)
         self._recheck_cache.pop("now", None)
@@ -364,13 +364,18 @@ class PredictiveCyclePlanner(LeafSystem):
     def _candidates(self, q_start, target_index: int, prediction: ScenePrediction, t_ready: float, *,
                     routes: bool):
         """The static-scene path (cached per start and target), then one around the predicted
-        obstacles; with `routes`, and only while nothing direct has fitted, the routes around
-        their grown shapes and around their whole sweep."""
+        obstacles; with `routes` (a leg from rest), and only while nothing direct has fitted,
+        the routes around their grown shapes and around their whole sweep. Without `routes` (a
+        replan inside a reaction, from a stop point never seen before) the static path is
+        timed rest-to-rest: Toppra costs 50-300 ms on a slow machine, charged while the arm
+        runs on towards the conflict."""
         target = self._targets[target_index]
-        key = (tuple(np.round(q_start, 4)), target_index)
+        key = (tuple(np.round(q_start, 4)), target_index, routes)
         if key not in self._static_cache:
+            if len(self._static_cache) > 256:  # reactions add a start per stop point
+                self._static_cache.pop(next(iter(self._static_cache)))
             result = self._legs.planner.plan(q_start, target, None)
-            self._static_cache[key] = self._timed(result.path, result, toppra=True) if result.solved else None
+            self._static_cache[key] = self._timed(result.path, result, toppra=routes) if result.solved else None
         if self._static_cache[key] is not None:
             yield self._static_cache[key]
         centres, _ = prediction.at([t_ready])
