@@ -1,8 +1,11 @@
 # Predictive mode on motions written to be unlike the ones it was developed on: the seed
 # scene's obstacle turned into other shapes, directions, speeds and frequencies (overrides of
-# the seed scenarios). The sideways box passes 7.5 cm beyond the tool's path and sweeps
-# through the configuration of one of the goal pose's two wrist solutions (README: it can
-# trap an arm parked there). Measured latency, perception 30 Hz / 5 mm / 30 ms.
+# the seed scenarios). The close sideways box passes 7.5 cm beyond the tool's path and its
+# sweep reaches the goal pose itself (in every IK branch; README: it traps an arm parked
+# there). Each obstacle keeps the seed scenes' phase and enters at 5 s, so the close box
+# and the sphere crossing the path enter in the middle of the crossing path, where the
+# arm may be (a contact at 5.0 s is that entry, not a prediction). Measured latency,
+# perception 30 Hz / 5 mm / 30 ms.
 #   rmini experiment scenarios/predictive_unseen.yaml --duration 90
 name: predictive_unseen
 iterations: 2
