@@ -11,6 +11,7 @@ import json
 import os
 import time
 
+import numpy as np
 import pytest
 from harness import PYTHON, ManagedProcess, mode_is
 from helpers import REPO as REPO_ROOT
@@ -89,10 +90,17 @@ def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(
     assert summary["legs_completed"] >= 1
     # It held at the start, until the tracker (timed by the diagram's commands) was heard; not after.
     assert 0 < summary["perception_hold_s"] < 5.0
-    # What the planner knew of the cylinder when it planned came from the tracker's messages.
+    # What the planner knew of the cylinder when it planned came from the tracker's messages:
+    # on the cylinder's line (y = 0, z = 0.5), mostly within its stroke (x 0.3..1.7). The
+    # snapshot is the prediction at the request time, which may run past a stroke end before
+    # the turn is seen (2.07 m was seen on a slow machine, the measurements ~1 s old).
     legs = json.loads((out / "legs.json").read_text())
-    known = [leg["snapshot"][0] for leg in legs if leg["requested_at_s"] > 6.0 and leg["snapshot"][0] is not None]
-    assert known and all(0.2 < centre[0] < 1.8 and abs(centre[1]) < 0.1 for centre in known), legs
+    known = np.array([leg["snapshot"][0] for leg in legs
+                      if leg["requested_at_s"] > 6.0 and leg["snapshot"][0] is not None])
+    assert len(known), legs
+    assert np.all((np.abs(known[:, 1]) < 0.1) & (np.abs(known[:, 2] - 0.5) < 0.1) & (known[:, 0] > 0.0)
+                  & (known[:, 0] < 2.5)), legs
+    assert 0.2 < np.median(known[:, 0]) < 1.8, legs
     assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None
 
 
