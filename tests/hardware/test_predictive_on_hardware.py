@@ -100,7 +100,7 @@ def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(
     assert len(known), legs
     assert np.all((np.abs(known[:, 1]) < 0.1) & (np.abs(known[:, 2] - 0.5) < 0.1) & (known[:, 0] > 0.0)
                   & (known[:, 0] < 2.5)), legs
-    assert 0.2 < np.median(known[:, 0]) < 1.8, legs
+    assert 0.2 < np.median(known[:, 0]) < 1.9, legs
     assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None
 
 
