@@ -199,10 +199,7 @@ class SpaceTimeChecker:
             if skip[k]:
                 continue
             key = keys[k]
-            if cache is not None and key in cache:  # (filled by this check since the pre-pass)
-                ref_c, ref_d = cache[key]
-                if np.all(~seen[k] | (ref_d - np.linalg.norm(centres[k] - ref_c, axis=1) >= needed[k])):
-                    continue
+            # (An entry this check wrote for a shared key is the reference itself.)
             if self._certified(reference, motion.qs[k], centres[k], needed[k]):
                 continue
             d = self._query(motion.qs[k], centres[k])

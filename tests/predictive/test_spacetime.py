@@ -141,7 +141,11 @@ def test_sampled_motion_steps_bound_the_arm_motion(dut):
     assert np.max(motion.arm_step_m) < 0.05
 
 
-def test_cache_gives_the_same_clear_answer_with_fewer_queries(dut):
+def test_cache_gives_the_same_clear_answer_with_fewer_queries(world):
+    # Measured with samples certified by their own queries only (no measured neighbour), so the
+    # cache alone is what saves queries.
+    dut = SpaceTimeChecker(world)
+    dut._certified = lambda *args: False
     motion, _ = _turn_motion(dut)
     cache = {}
     assert dut.first_conflict(motion, FAR_SLOW, MARGIN_M, cache=cache) is None
@@ -151,7 +155,7 @@ def test_cache_gives_the_same_clear_answer_with_fewer_queries(dut):
     uncached = dut.queries - before
     before = dut.queries
     assert dut.first_conflict(later, FAR_SLOW, MARGIN_M, cache=cache) is None
-    assert dut.queries - before <= uncached
+    assert dut.queries - before < uncached
 
 
 def test_cache_does_not_hide_a_conflict(dut):
@@ -246,7 +250,8 @@ def test_finer_samples_are_cached_and_give_the_same_answer(dut):
     fresh = dut.first_conflict(hold, prediction, 0.0)
     cache = {}
     first = dut.first_conflict(hold, prediction, 0.0, cache=cache)
-    assert cache  # (the hold's samples, finer ones included, share one entry: one pose)
+    # The hold's samples, the finer ones included, share one entry: one pose.
+    assert list(cache) == [("at_rest", np.asarray(HOME, dtype=float).tobytes())]
     before = dut.queries
     again = dut.first_conflict(hold, prediction, 0.0, cache=cache)
     assert fresh == first == again
