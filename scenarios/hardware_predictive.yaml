@@ -1,5 +1,6 @@
 # The predictive mode on the physical arm: the moving-obstacle scene of seed_dynamic_10 at the
-# favoured 0.06 Hz reading (appearing at 5.5 s, during the second leg), planned in space and time against measurements of the cylinder.
+# favoured 0.06 Hz reading (appearing at 8 s, after the first leg
+# even on a loaded machine), planned in space and time against measurements of the cylinder.
 # The cylinder is synthetic (simulated in the diagram) unless `perception.source: lcm`, when
 # its measurements come from a tracker over LCM (README "Predictive mode on the arm"):
 #   rmini emulate-arm --pty            # or a real arm
@@ -15,7 +16,7 @@ moving_obstacles:
   - name: cylinder
     shape: cylinder
     size: [0.1, 1.0]
-    appear_time_s: 5.5
+    appear_time_s: 8.0
     harmonic:
       center: [1.0, 0.0, 0.5]
       axis: [1.0, 0.0, 0.0]

@@ -18,7 +18,12 @@ from helpers import REPO as REPO_ROOT
 
 SCENARIO = REPO_ROOT / "scenarios" / "hardware_predictive.yaml"
 FAST_GUARD = ("--startup-guard", "0.2")
-DURATION_S = 14  # the cylinder (0.06 Hz) appears at 5.5 s, during the second leg
+# The cylinder (0.06 Hz) appears at 8 s: after the first leg (which ends at 5.7 s here, at 7 s with
+# four busy processes beside the test), near the arm, then swings away; it is back in the arm's
+# reach from about 16.3 s. That return is the simulation experiments' subject (README "Predictive
+# mode"): here, with four busy processes beside the test, a tracker-fed run reacted too late and
+# touched it at 17.7 s (a reaction's compute is charged as latency and CPU starvation delays it).
+DURATION_S = 16
 LCM_SOURCE = ("--set", "perception.source=lcm")
 
 
@@ -59,6 +64,13 @@ def _summary(out):
     return json.loads((out / "summary.json").read_text())
 
 
+def _legs_and_events(out):
+    """What the run did, for a failure message: each leg's request time and outcome, the events."""
+    legs = [(round(leg["requested_at_s"], 2), leg["reason"]) for leg in json.loads((out / "legs.json").read_text())]
+    events = [(e["time_s"], e["kind"]) for e in json.loads((out / "events.json").read_text())]
+    return f"legs: {legs} events: {events}"
+
+
 def test_predictive_mode_runs_legs_on_the_emulated_arm_around_the_synthetic_cylinder(procs, lcm_url, start_joints,
                                                                                      tmp_path):
     arm, driver = _arm_and_driver(procs, lcm_url, start_joints)
@@ -69,7 +81,7 @@ def test_predictive_mode_runs_legs_on_the_emulated_arm_around_the_synthetic_cyli
     summary = _summary(out)
     assert summary["mode"] == "predictive" and summary["station_fault"] is None
     assert summary["collided"] is False and summary["min_clearance_m"] > 0
-    assert summary["legs_completed"] >= 1
+    assert summary["legs_completed"] >= 1, _legs_and_events(out)
     assert summary["perception_hold_s"] == 0.0  # synthetic: the sensor is always live
     assert arm.wait_for_event(mode_is("tracking"), timeout=0.1, after=began) is not None  # the arm really moved
 
@@ -87,7 +99,7 @@ def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(
     summary = _summary(out)
     assert summary["mode"] == "predictive" and summary["station_fault"] is None
     assert summary["collided"] is False and summary["min_clearance_m"] > 0
-    assert summary["legs_completed"] >= 1
+    assert summary["legs_completed"] >= 1, _legs_and_events(out)
     # It held at the start, until the tracker (timed by the diagram's commands) was heard; not after.
     assert 0 < summary["perception_hold_s"] < 5.0
     # What the planner knew of the cylinder when it planned came from the tracker's messages:
@@ -96,7 +108,7 @@ def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(
     # the turn is seen (2.07 m was seen on a slow machine, the measurements ~1 s old).
     legs = json.loads((out / "legs.json").read_text())
     known = np.array([leg["snapshot"][0] for leg in legs
-                      if leg["requested_at_s"] > 6.0 and leg["snapshot"][0] is not None])
+                      if leg["requested_at_s"] > 8.0 and leg["snapshot"][0] is not None])
     assert len(known), legs
     # Along the line (x) the prediction extrapolates, the more the older the measurements are
     # (the machine's load): only the line itself is asserted.

@@ -14,14 +14,14 @@ SCENARIO = REPO / "scenarios" / "hardware_predictive.yaml"
 def test_scripted_positions_follow_the_scenario_with_seeded_noise_and_dropout():
     scenario = load_scenario(SCENARIO, overrides={"perception.noise_std_m": 0.01, "perception.dropout": 0.3})
     obstacles, perception = list(scenario.moving_obstacles), scenario.spec.perception
-    assert scripted_positions(obstacles, 1.0, perception, seed=0, index=30) == {}  # before it appears (5.5 s)
-    samples = [scripted_positions(obstacles, 6.0 + k / 30, perception, seed=0, index=180 + k) for k in range(300)]
+    assert scripted_positions(obstacles, 1.0, perception, seed=0, index=30) == {}  # before it appears (8 s)
+    samples = [scripted_positions(obstacles, 9.0 + k / 30, perception, seed=0, index=270 + k) for k in range(300)]
     kept = [s for s in samples if s]
     assert 0.6 < len(kept) / len(samples) < 0.8  # about 30 % dropped
     k = next(i for i, s in enumerate(samples) if s)
-    error = samples[k]["cylinder"] - obstacles[0].motion.sample(6.0 + k / 30).position
+    error = samples[k]["cylinder"] - obstacles[0].motion.sample(9.0 + k / 30).position
     assert 0 < np.linalg.norm(error) < 0.06  # noisy, within 3.5 sigma per axis
-    again = scripted_positions(obstacles, 6.0 + k / 30, perception, seed=0, index=180 + k)
+    again = scripted_positions(obstacles, 9.0 + k / 30, perception, seed=0, index=270 + k)
     assert np.array_equal(again["cylinder"], samples[k]["cylinder"])  # seeded: the same draw
 
 
