@@ -25,11 +25,6 @@ from rmini_drake.systems.collision_monitor import ObstacleDistances
 MAX_SAMPLE_MOTION_M = 0.03
 MAX_SAMPLE_DT_S = 0.05
 DISTANCE_CUTOFF_M = 1.5
-# A check asks Drake only for distances up to what the sample needs plus this much: pairs
-# beyond the cut-off are not computed (a box or a second obstacle costs several times a
-# sphere's query at 1.5 m), and the cut-off itself is a sound lower bound, with room to
-# certify the next samples through the displacement bound (about 7 arm steps of 3 cm).
-CERTIFY_HEADROOM_M = 0.2
 # A sample that fails only by the between-samples allowance (a fast obstacle moves far in
 # one step) is checked again with samples this many times finer on both sides, up to twice.
 REFINE_FACTOR = 4
@@ -139,16 +134,9 @@ class SpaceTimeChecker:
         """One sample's centres as the distance query takes them (None: not seen yet)."""
         return [None if np.isnan(c[0]) else c for c in row]
 
-    def _query(self, q, row: np.ndarray, cutoff_m: float | None = None) -> np.ndarray:
-        """Distances to the obstacles placed at row; with cutoff_m, those beyond it read as
-        cutoff_m (a lower bound)."""
+    def _query(self, q, row: np.ndarray) -> np.ndarray:
         self.queries += 1
-        return self._distances.distances(q, self._placed(row), cutoff_m)
-
-    @staticmethod
-    def _cutoff_for(needed: np.ndarray, seen: np.ndarray) -> float:
-        """The cut-off a sample's check needs: its largest requirement plus the headroom."""
-        return min(DISTANCE_CUTOFF_M, float(np.max(np.where(seen, needed, 0.0))) + CERTIFY_HEADROOM_M)
+        return self._distances.distances(q, self._placed(row))
 
     def _certified(self, reference, q, row, needed) -> bool:
         """Whether a sample already measured (reference: joints, centres, distances) proves this
@@ -214,10 +202,10 @@ class SpaceTimeChecker:
             # (An entry this check wrote for a shared key is the reference itself.)
             if self._certified(reference, motion.qs[k], centres[k], needed[k]):
                 continue
-            d = self._query(motion.qs[k], centres[k], self._cutoff_for(needed[k], seen[k]))
+            d = self._query(motion.qs[k], centres[k])
             reference = (motion.qs[k], centres[k], d)
             if cache is not None:
-                cache[key] = (centres[k], d)  # a lower bound where it reads the cut-off
+                cache[key] = (centres[k], d)
             slack = np.where(seen[k], d - needed[k], np.inf)
             j = int(np.argmin(slack))
             if slack[j] < 0:
@@ -263,11 +251,8 @@ class SpaceTimeChecker:
                 break
             if not seen[k].any() or dt[k] <= 0:
                 continue
-            # A cached distance is exact or a lower bound (first_conflict's cut-off): it is
-            # measured again where it would show an intrusion.
-            cached = cache[k][1] if cache is not None and k in cache else None
-            if cached is not None and np.all(np.where(seen[k], cached >= needed[k], True)):
-                d = cached
+            if cache is not None and k in cache:
+                d = cache[k][1]
             elif self._certified(reference, motion.qs[k], centres[k], needed[k]):
                 continue  # clear of what it needs: no intrusion
             else:

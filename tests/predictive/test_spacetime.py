@@ -7,7 +7,7 @@ from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
 from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
 from rmini_drake.predictive.reactions import straight_segments
-from rmini_drake.predictive.spacetime import CERTIFY_HEADROOM_M, DISTANCE_CUTOFF_M, MAX_SAMPLE_DT_S, SpaceTimeChecker
+from rmini_drake.predictive.spacetime import MAX_SAMPLE_DT_S, SpaceTimeChecker
 from rmini_drake.scene import ShapeSpec
 from rmini_drake.systems.collision_monitor import ObstacleDistances
 
@@ -299,24 +299,3 @@ def test_samples_proved_clear_by_a_measured_one_skip_their_query_and_change_no_a
         every_sample.intrusion(motion, prediction, MARGIN_M), abs=1e-12)
     if prediction is FAR_SLOW:
         assert conflict is None and dut.queries < len(motion.times) / 4
-
-
-@pytest.mark.parametrize("prediction", [FAR_SLOW, APPROACHING, CROSSING, _snapshot(CROSSING)],
-                         ids=["far", "approaching", "crossing", "crossing-snapshot"])
-def test_queries_cut_off_at_what_a_sample_needs_change_no_answer(world, prediction):
-    # Distances beyond a sample's requirement plus CERTIFY_HEADROOM_M are not computed and read
-    # as the cut-off (a lower bound): the conflicts, and intrusions measured on that check's
-    # cache, are those of a checker that asks for every distance up to DISTANCE_CUTOFF_M.
-    dut, full = SpaceTimeChecker(world), SpaceTimeChecker(world)
-    full._cutoff_for = lambda needed, seen: DISTANCE_CUTOFF_M
-    motion, _ = _turn_motion(dut)
-    cut_cache, full_cache = {}, {}
-    conflict = dut.first_conflict(motion, prediction, MARGIN_M, cache=cut_cache)
-    assert conflict == full.first_conflict(motion, prediction, MARGIN_M, cache=full_cache)
-    if prediction is FAR_SLOW:  # 1 m away, a few cm needed: read as the cut-off, not measured
-        assert cut_cache and all(d[0] < CERTIFY_HEADROOM_M + 0.2 for _, d in cut_cache.values())
-        assert all(d[0] > 0.5 for _, d in full_cache.values())
-    # A margin larger than the cut-offs: the cached lower bounds would show intrusions that
-    # are not there (they are measured again).
-    assert dut.intrusion(motion, prediction, 0.4, cache=cut_cache) == pytest.approx(
-        full.intrusion(motion, prediction, 0.4, cache=full_cache), abs=1e-12)
