@@ -47,3 +47,20 @@ def test_collision_monitor_measures_clearance_and_first_contact():
     t, name = monitor.first_contact(context)
     assert name == "cylinder" and t == pytest.approx(0.0)
     assert monitor.min_clearance(context) < 0
+
+
+def test_one_obstacle_and_several_obstacle_worlds_measure_the_same_distances():
+    # The one-obstacle world takes the nearest pair; the others attribute each pair to its owner.
+    cylinder = PlacedObstacle("cylinder", ShapeSpec("cylinder", (0.1, 1.0)))
+    sphere = PlacedObstacle("sphere", ShapeSpec("sphere", (0.08,)))
+    settings = CollisionSettings(margin=1e-3, parallelism=False)
+    one = ObstacleDistances(PlanningWorld(moving_obstacles=[cylinder], settings=settings))
+    two = ObstacleDistances(PlanningWorld(moving_obstacles=[cylinder, sphere], settings=settings))
+    for q in (HOME, HOME + 0.3):
+        for x in (0.45, 0.6, 0.9, 1.6):
+            near_cylinder = one.distances(q, [np.array([x, 0.0, 0.5])])[0]
+            alone, far_sphere = two.distances(q, [np.array([x, 0.0, 0.5]), None])
+            assert alone == pytest.approx(near_cylinder, abs=1e-9) and far_sphere == 0.5  # absent: the cut-off
+        # Each obstacle its own distance: the sphere near the wrist, the cylinder farther.
+        both = two.distances(q, [np.array([1.2, 0.0, 0.5]), np.array([0.55, 0.0, 0.5])])
+        assert both[1] < both[0] and both[0] == pytest.approx(one.distances(q, [np.array([1.2, 0.0, 0.5])])[0])
