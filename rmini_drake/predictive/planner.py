@@ -20,8 +20,9 @@ prediction (`spacetime`), with `react_margin_m`:
 A leg start (arm at rest) is a space-time search: candidate paths (the path planned
 against the static scene, cached; the path planned around the obstacles' predicted
 positions) each timed with Toppra, and start delays from 0 to `max_wait_s`; the earliest
-arrival whose whole motion, the wait before it and `hold_horizon_s` of parking after it keep
-`accept_margin_m` beyond the predicted occupancy is committed. Legs accept with a larger
+arrival whose whole motion, the wait before it and `hold_horizon_s` of parking after it (one
+whole period of a motion learnt periodic: `park_through_period`) keep `accept_margin_m` beyond
+the predicted occupancy is committed. Legs accept with a larger
 margin than the re-check reacts at, so a committed leg is not replaced at once.
 
 Latency is charged: a decision made at t takes effect at t + latency (the measured wall
@@ -51,12 +52,17 @@ SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead fores
 END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start or goal pose is near
 RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
+MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 
 
 @dataclass(frozen=True)
 class PredictiveSettings:
     recheck_period_s: float = 0.02  # 50 Hz
     hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
+    # ... and a leg's target, while some obstacle's motion is learnt periodic, for one whole
+    # period (at most MAX_PARK_HORIZON_S): a pose inside its sweep is hit when it comes back,
+    # and the way out may be blocked by then.
+    park_through_period: bool = True
     react_horizon_s: float = 1.0  # predicted conflicts closer than this in time are reacted to now
     fallback_bucket_s: float = 0.25  # when nothing is safe, clear-until times this close count as equal
     keep_cooldown_s: float = 0.1  # after "keep the current command", re-rank no sooner than this
@@ -498,6 +504,7 @@ class PredictiveCyclePlanner(LeafSystem):
         # The simulation waits for this search (and charges it as latency): it stops at its
         # budget with what it has; the routes around grown shapes and the whole sweep are
         # planned only from rest at a parked pose (not inside a reaction), where waiting is safe.
+        park_s = self._park_horizon(prediction)
         for candidate in self._candidates(q_start, target_index, full, t_ready, routes=prefix_motion is None):
             cache, order = {}, []
             delay = 0.0
@@ -508,7 +515,7 @@ class PredictiveCyclePlanner(LeafSystem):
                     break
                 wait = self._checker.hold(q_start, t_ready, start) if delay > 0 else None
                 parked = self._checker.hold(candidate.motion.qs[-1], start + candidate.duration_s,
-                                            start + candidate.duration_s + settings.hold_horizon_s)
+                                            start + candidate.duration_s + park_s)
                 leg = candidate.motion.shifted(start)
                 part = "leg"
                 conflict = self._checker.first_conflict(leg, prediction, candidate.margins, cache, order)
@@ -532,6 +539,15 @@ class PredictiveCyclePlanner(LeafSystem):
                 order = [k] + [i for i in order if i != k][:4]
                 delay += settings.wait_step_s
         return best
+
+    def _park_horizon(self, prediction) -> float:
+        """How long a leg's target must stay predicted-clear after arrival: hold_horizon_s, or
+        the longest learnt period of an obstacle seen (park_through_period)."""
+        horizon = self._settings.hold_horizon_s
+        if self._settings.park_through_period:
+            periods = [o.periodic.period_s for o in prediction.obstacles if o.present and o.periodic is not None]
+            horizon = max([horizon] + [min(p, MAX_PARK_HORIZON_S) for p in periods])
+        return horizon
 
     def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw):
         """The origin (where the arm last came to rest) stays as the tick set it; only before

@@ -122,6 +122,9 @@ class PredictiveSpec:
     planner: str = "RRTConnect"
     recheck_rate_hz: float = 50.0  # re-check of the committed command against the latest prediction
     hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
+    # A leg's target must stay predicted-clear for a whole period of any obstacle whose motion
+    # is learnt periodic (at most 10 s): a pose inside its sweep is not parked at.
+    park_through_period: bool = True
     max_wait_s: float = 3.0  # latest start delay a leg may choose
     accept_margin_m: float = 0.03  # new legs keep this beyond the predicted occupancy (hysteresis over react_margin_m)
     # ... growing from react_margin_m over this much arm motion from the leg's start and end

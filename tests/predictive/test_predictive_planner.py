@@ -11,7 +11,7 @@ from rmini_drake.modes.paper import cycle_targets
 from rmini_drake.modes.predictive import make_predictive_leg_planner, predictive_settings, region_planner
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
 from rmini_drake.predictive.planner import PredictiveCyclePlanner
-from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
+from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction
 from rmini_drake.predictive.reactions import refuge_candidates
 from rmini_drake.predictive.spacetime import SpaceTimeChecker
 from rmini_drake.scenario.loader import build_planning_problem, load_scenario
@@ -284,3 +284,33 @@ def test_a_retreat_is_judged_over_its_start_window_with_the_obstacles_travel_in_
     leaves = motion.times[np.argmax(arm_moves)]
     assert leaves == pytest.approx(retreat[0].t0 + 0.1, abs=0.06)
     assert motion.times[-1] == pytest.approx(retreat[-1].t1 + 0.1 + dut._settings.hold_horizon_s)
+
+
+def _periodic_visitor(at, far, period_s=8.0, window=(0.5, 1.5)):
+    """An obstacle known to repeat every period_s: far away, except at `at` for `window` (s into
+    each period, counted from t = 0), standing still far away when last measured (t = 0)."""
+    grid = np.arange(-period_s, 1e-9, 0.05)
+    inside = ((grid + period_s) >= window[0]) & ((grid + period_s) <= window[1])
+    positions = np.where(inside[:, None], np.asarray(at, float), np.asarray(far, float))
+    periodic = PeriodicModel(period_s=period_s, times=grid, positions=positions, mismatch_m=0.005)
+    z = np.zeros(3)
+    return ScenePrediction((ObstaclePrediction(0, True, 0.0, np.asarray(far, float), z, 0.003, 0.01, 0.2, 0.2,
+                                               0.01, 3.0, periodic=periodic),))
+
+
+def test_a_target_inside_a_periodic_obstacles_sweep_is_not_parked_at(setting):
+    # The cylinder comes to the goal (tool at [0.46, -0.29, 0.43]) for 1 s of every 8, while the
+    # first leg is still near its start: with a 1 s parking check the leg arrives between its
+    # visits and is accepted; parking through a whole period finds none (it would be hit there).
+    _, problem = setting
+    prediction = _periodic_visitor(at=[0.46, -0.29, 0.5], far=[1.6, 0.0, 0.5])
+    # (A search budget no load can exhaust: the answers are the geometry's, not the machine's.)
+    short = _dut(setting, park_through_period=False, search_budget_s=10.0)
+    assert short._park_horizon(prediction) == 1.0
+    assert short._search(problem.start_q, 0.0, 0.05, 1, prediction) is not None
+    through = _dut(setting, park_through_period=True, search_budget_s=10.0)
+    assert through._park_horizon(prediction) == pytest.approx(8.0)
+    assert through._search(problem.start_q, 0.0, 0.05, 1, prediction) is None
+    # Its visits elsewhere (beyond the goal's reach): the leg is accepted either way.
+    elsewhere = _periodic_visitor(at=[1.2, 0.6, 0.5], far=[1.6, 0.0, 0.5])
+    assert through._search(problem.start_q, 0.0, 0.05, 1, elsewhere) is not None
