@@ -288,6 +288,17 @@ class LcmPeer:
         return None
 
 
+def realtime(process: ManagedProcess) -> ManagedProcess:
+    """SCHED_RR for a real-time part (the driver, the arm's emulator), as on a real cell, where
+    allowed (root); as it is otherwise. On this shared 2-core machine their 100 Hz loops were
+    otherwise starved past the arm's 200 ms watchdog and the step-timing bounds in CI."""
+    try:
+        os.sched_setscheduler(process.proc.pid, os.SCHED_RR, os.sched_param(10))
+    except (AttributeError, PermissionError, OSError):
+        pass
+    return process
+
+
 class ProcessGroup:
     """Starts processes and guarantees they are all stopped (context manager)."""
 
@@ -299,10 +310,10 @@ class ProcessGroup:
         return process
 
     def emulator(self, *extra: str) -> EmulatorProcess:
-        return self.add(EmulatorProcess(*extra))
+        return self.add(realtime(EmulatorProcess(*extra)))
 
     def driver(self, port: str, lcm_url: str, *extra: str) -> DriverProcess:
-        return self.add(DriverProcess(port, lcm_url, *extra))
+        return self.add(realtime(DriverProcess(port, lcm_url, *extra)))
 
     def peer(self, lcm_url: str, *extra: str) -> PeerProcess:
         return self.add(PeerProcess(lcm_url, *extra))

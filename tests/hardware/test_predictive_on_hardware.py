@@ -8,7 +8,6 @@ on this shared 2-core machine the predictive diagram and other jobs otherwise st
 100 Hz loops past the arm's 200 ms watchdog (README "Predictive mode on the arm")."""
 
 import json
-import os
 import time
 
 import numpy as np
@@ -34,18 +33,9 @@ def start_joints():
     return ",".join(f"{v:.6f}" for v in q)
 
 
-def _realtime(process):
-    """SCHED_RR for a real-time part (driver, arm), where allowed; as it is otherwise."""
-    try:
-        os.sched_setscheduler(process.proc.pid, os.SCHED_RR, os.sched_param(10))
-    except (AttributeError, PermissionError, OSError):
-        pass
-    return process
-
-
 def _arm_and_driver(procs, lcm_url, start_joints):
-    arm = _realtime(procs.emulator(f"--initial-pose={start_joints}"))
-    driver = _realtime(procs.driver(arm.path, lcm_url, *FAST_GUARD))
+    arm = procs.emulator(f"--initial-pose={start_joints}")  # both at a real-time priority (harness)
+    driver = procs.driver(arm.path, lcm_url, *FAST_GUARD)
     return arm, driver
 
 
