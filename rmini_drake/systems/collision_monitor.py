@@ -39,7 +39,7 @@ class ObstacleDistances:
         plant = world.plant
         self._plant_context = plant.GetMyMutableContextFromRoot(self._root)
         self._plant, self._query_port = plant, plant.get_geometry_query_input_port()
-        inspector = plant.get_geometry_query_input_port().Eval(self._plant_context).inspector()
+        inspector = self._query_port.Eval(self._plant_context).inspector()
 
         def geometries(body):
             frame = plant.GetBodyFrameIdOrThrow(body.index())
@@ -62,15 +62,12 @@ class ObstacleDistances:
         pairs = self._query_port.Eval(self._plant_context).ComputeSignedDistancePairwiseClosestPoints(self.cutoff_m)
         # Every pair left by the filters is (arm, obstacle). Reading a pair's ids builds Python
         # objects (a fifth of a query's cost on a slow machine): with one obstacle the nearest
-        # pair is all that is needed, and otherwise id_B is read only when id_A is the arm's.
+        # pair is all that is needed.
         if len(self.names) == 1:
             return np.array([min((pair.distance for pair in pairs), default=self.cutoff_m)])
         result = np.full(len(self.names), self.cutoff_m)
-        owner = self._owner
         for pair in pairs:
-            k = owner.get(pair.id_A)
-            if k is None:
-                k = owner.get(pair.id_B)
+            k = self._owner.get(pair.id_A, self._owner.get(pair.id_B))
             if k is not None and pair.distance < result[k]:
                 result[k] = pair.distance
         return result

@@ -78,7 +78,7 @@ def test_killing_the_driver_faults_the_diagram_within_its_threshold(procs, lcm_u
     last_status = t[changed[-1] + 1] if len(changed) else t[0]
     reaction = summary["duration_run_s"] - last_status
     # The stale status is noticed at the diagram's first tick after the timeout: a leg being
-    # planned on the simulation thread then (its wall time is in legs.json; 0.4 s on a slow
+    # planned on the simulation thread then (its wall time is in legs.json; 0.5 s on this slow
     # machine) delays it by up to that plan's wall time.
     legs = json.loads((out / "legs.json").read_text()) if (out / "legs.json").exists() else []
     longest_plan = max([leg.get("planning_wall_s") or 0.0 for leg in legs], default=0.0)
