@@ -22,7 +22,9 @@ against the static scene, cached; the path planned around the obstacles' predict
 positions) each timed with Toppra, and start delays from 0 to `max_wait_s`; the earliest
 arrival whose whole motion, the wait before it and `hold_horizon_s` of parking after it (one
 whole period of a motion learnt periodic: `park_through_period`) keep `accept_margin_m` beyond
-the predicted occupancy is committed. Legs accept with a larger
+the predicted occupancy is committed. A target such a motion comes back to is still visited
+between its passes when the next leg can leave it, clear, before the obstacle returns
+(`visit_between_passes`). Legs accept with a larger
 margin than the re-check reacts at, so a committed leg is not replaced at once.
 
 Latency is charged: a decision made at t takes effect at t + latency (the measured wall
@@ -53,6 +55,7 @@ END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start
 RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
+WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,10 @@ class PredictiveSettings:
     # period (at most MAX_PARK_HORIZON_S): a pose inside its sweep is hit when it comes back,
     # and the way out may be blocked by then.
     park_through_period: bool = True
+    # ... unless the next leg can leave it, clear, before the obstacle comes back (it is then
+    # visited between passes; checked when the leg to it is accepted, from rest only).
+    visit_between_passes: bool = True
+    way_out_budget_s: float = 0.15  # wall time one leg-start search may spend checking ways out
     react_horizon_s: float = 1.0  # predicted conflicts closer than this in time are reacted to now
     fallback_bucket_s: float = 0.25  # when nothing is safe, clear-until times this close count as equal
     keep_cooldown_s: float = 0.1  # after "keep the current command", re-rank no sooner than this
@@ -376,14 +383,9 @@ class PredictiveCyclePlanner(LeafSystem):
         timed rest-to-rest: Toppra costs 50-300 ms on a slow machine, charged while the arm
         runs on towards the conflict."""
         target = self._targets[target_index]
-        key = (tuple(np.round(q_start, 4)), target_index, routes)
-        if key not in self._static_cache:
-            if len(self._static_cache) > 256:  # reactions add a start per stop point
-                self._static_cache.pop(next(iter(self._static_cache)))
-            result = self._legs.planner.plan(q_start, target, None)
-            self._static_cache[key] = self._timed(result.path, result, toppra=routes) if result.solved else None
-        if self._static_cache[key] is not None:
-            yield self._static_cache[key]
+        static = self._static_candidate(q_start, target_index, toppra=routes)
+        if static is not None:
+            yield static
         centres, _ = prediction.at([t_ready])
         if any(c is not None for c in centres[0]):
             result = self._legs.planner.plan(q_start, target, centres[0])
@@ -398,6 +400,17 @@ class PredictiveCyclePlanner(LeafSystem):
             region = self._region_candidate(q_start, target, prediction)
             if region is not None:
                 yield region
+
+    def _static_candidate(self, q_start, target_index: int, *, toppra: bool) -> _Candidate | None:
+        """The leg planned against the static scene from q_start to the target, timed (Toppra,
+        or rest-to-rest), cached per start, target and timing; None where none is found."""
+        key = (tuple(np.round(q_start, 4)), target_index, toppra)
+        if key not in self._static_cache:
+            if len(self._static_cache) > 256:  # reactions add a start per stop point
+                self._static_cache.pop(next(iter(self._static_cache)))
+            result = self._legs.planner.plan(q_start, self._targets[target_index], None)
+            self._static_cache[key] = self._timed(result.path, result, toppra=toppra) if result.solved else None
+        return self._static_cache[key]
 
     def _inflated_candidate(self, q_start, target, prediction, t_ready: float):
         """A route around each obstacle's predicted place at t_ready grown by what the leg must
@@ -505,6 +518,10 @@ class PredictiveCyclePlanner(LeafSystem):
         # budget with what it has; the routes around grown shapes and the whole sweep are
         # planned only from rest at a parked pose (not inside a reaction), where waiting is safe.
         park_s = self._park_horizon(prediction)
+        # Only from rest (a leg start): a reaction's replan is charged while the arm runs on.
+        visit = settings.visit_between_passes and prefix_motion is None and park_s > settings.hold_horizon_s
+        self.last_search_way_out = None  # s the target stays clear after arrival, when a way out was needed
+        way_out_left = settings.way_out_budget_s
         for candidate in self._candidates(q_start, target_index, full, t_ready, routes=prefix_motion is None):
             cache, order = {}, []
             delay = 0.0
@@ -517,7 +534,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 parked = self._checker.hold(candidate.motion.qs[-1], start + candidate.duration_s,
                                             start + candidate.duration_s + park_s)
                 leg = candidate.motion.shifted(start)
-                part = "leg"
+                part, way_out_s = "leg", None
                 conflict = self._checker.first_conflict(leg, prediction, candidate.margins, cache, order)
                 # Waiting and parking are at rest: they need the re-check's margin, not the leg's.
                 if conflict is None and wait is not None:
@@ -525,6 +542,21 @@ class PredictiveCyclePlanner(LeafSystem):
                 if conflict is None:
                     part, conflict = "parking", self._checker.first_conflict(parked, prediction,
                                                                              settings.react_margin_m)
+                    arrival = start + candidate.duration_s
+                    if conflict is not None and visit and conflict.time_s - arrival >= settings.hold_horizon_s \
+                            and way_out_left > 0:
+                        # A periodic obstacle comes back to the target: visit it between its
+                        # passes if the next leg can leave, clear, before it returns. (Its own
+                        # budget: within the delay search's, it found none on this machine.)
+                        checking = time.perf_counter()
+                        if self._way_out(candidate.motion.qs[-1], target_index, arrival, conflict.time_s,
+                                         prediction, checking + way_out_left):
+                            conflict, way_out_s = None, round(conflict.time_s - arrival, 2)
+                        else:
+                            part = "way_out"
+                        spent = time.perf_counter() - checking
+                        way_out_left -= spent
+                        deadline += spent
                 if conflict is None and prefix_motion is not None:
                     part, conflict = "brake", self._checker.first_conflict(prefix_motion, full,
                                                                            settings.react_margin_m)
@@ -533,12 +565,45 @@ class PredictiveCyclePlanner(LeafSystem):
                                                 round(conflict.slack_m, 3))
                 if conflict is None:
                     best = (candidate, delay, start + candidate.duration_s)
+                    self.last_search_way_out = way_out_s
                     self._found_direct = True
                     break
                 k = int(np.searchsorted(leg.times, conflict.time_s))
                 order = [k] + [i for i in order if i != k][:4]
                 delay += settings.wait_step_s
         return best
+
+    def _way_out(self, q_target, target_index: int, arrival_s: float, leave_by_s: float, prediction,
+                 deadline: float) -> bool:
+        """The leg on from q_target to the target after target_index (the static-scene path,
+        cached) can leave after arrival_s, once its own decision has been made (one guess and a
+        tick), and before leave_by_s, keeping accept_margin on its way and parked at its end for
+        the park horizon (the wait at q_target before leave_by_s is clear: the caller's check);
+        and so for every start up to WAY_OUT_SLACK_S later than the first (a decision at the
+        target that comes late still gets out). Stops at `deadline` (wall time) with False."""
+        settings = self._settings
+        leg = self._static_candidate(q_target, (target_index + 1) % len(self._targets), toppra=True)
+        if leg is None:
+            return False
+        park_s = self._park_horizon(prediction)
+        cache, order = {}, []
+        start = arrival_s + self._guess(self.metrics.replan_walls) + settings.recheck_period_s
+        clear_since = None  # the first start of the current run of clear starts
+        while start < leave_by_s and time.perf_counter() < deadline:
+            motion = leg.motion.shifted(start)
+            conflict = self._checker.first_conflict(motion, prediction, leg.margins, cache, order)
+            if conflict is None:
+                end = start + leg.duration_s
+                conflict = self._checker.first_conflict(self._checker.hold(leg.motion.qs[-1], end, end + park_s),
+                                                        prediction, settings.react_margin_m)
+            else:
+                k = int(np.searchsorted(motion.times, conflict.time_s))
+                order = [k] + [i for i in order if i != k][:4]
+            clear_since = None if conflict is not None else start if clear_since is None else clear_since
+            if clear_since is not None and start - clear_since >= WAY_OUT_SLACK_S - 1e-9:
+                return True
+            start += settings.wait_step_s
+        return False
 
     def _park_horizon(self, prediction) -> float:
         """How long a leg's target must stay predicted-clear after arrival: hold_horizon_s, or
@@ -574,6 +639,10 @@ class PredictiveCyclePlanner(LeafSystem):
                   snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))
         if found is not None and latency <= guess + 1e-9:
             candidate, delay, _ = found
+            if self.last_search_way_out is not None:
+                self.metrics.events.append((t, "visit_between_passes", "the target is clear for "
+                                            f"{self.last_search_way_out:.2f} s after arrival; the next leg can "
+                                            "leave before a periodic obstacle comes back"))
             prefix = [TimedSegment(t, t + guess, None, q_hold)]
             return self._commit_leg(t, s, prefix, candidate, t + guess + delay, dict(kw, reason=candidate.reason))
         if found is None:

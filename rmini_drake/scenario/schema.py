@@ -125,6 +125,9 @@ class PredictiveSpec:
     # A leg's target must stay predicted-clear for a whole period of any obstacle whose motion
     # is learnt periodic (at most 10 s): a pose inside its sweep is not parked at.
     park_through_period: bool = True
+    # ... unless the next leg can leave that pose, clear, before the obstacle comes back: then
+    # it is visited between the obstacle's passes.
+    visit_between_passes: bool = True
     max_wait_s: float = 3.0  # latest start delay a leg may choose
     accept_margin_m: float = 0.03  # new legs keep this beyond the predicted occupancy (hysteresis over react_margin_m)
     # ... growing from react_margin_m over this much arm motion from the leg's start and end

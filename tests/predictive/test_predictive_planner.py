@@ -286,12 +286,19 @@ def test_a_retreat_is_judged_over_its_start_window_with_the_obstacles_travel_in_
     assert motion.times[-1] == pytest.approx(retreat[-1].t1 + 0.1 + dut._settings.hold_horizon_s)
 
 
-def _periodic_visitor(at, far, period_s=8.0, window=(0.5, 1.5)):
+GOAL_TOOL = [0.46, -0.29, 0.5]  # the cylinder's axis through the goal pose's tool (seed_dynamic_50)
+START_TOOL = [0.43, 0.25, 0.5]  # ... and through the start pose's
+
+
+def _periodic_visitor(at, far, period_s=8.0, window=(0.5, 1.5), more_visits=()):
     """An obstacle known to repeat every period_s: far away, except at `at` for `window` (s into
-    each period, counted from t = 0), standing still far away when last measured (t = 0)."""
+    each period, counted from t = 0) and at each (place, window) of `more_visits`, standing still
+    far away when last measured (t = 0)."""
     grid = np.arange(-period_s, 1e-9, 0.05)
-    inside = ((grid + period_s) >= window[0]) & ((grid + period_s) <= window[1])
-    positions = np.where(inside[:, None], np.asarray(at, float), np.asarray(far, float))
+    positions = np.tile(np.asarray(far, float), (len(grid), 1))
+    for place, (begin, end) in [(at, window), *more_visits]:
+        inside = ((grid + period_s) >= begin) & ((grid + period_s) <= end)
+        positions[inside] = np.asarray(place, float)
     periodic = PeriodicModel(period_s=period_s, times=grid, positions=positions, mismatch_m=0.005)
     z = np.zeros(3)
     return ScenePrediction((ObstaclePrediction(0, True, 0.0, np.asarray(far, float), z, 0.003, 0.01, 0.2, 0.2,
@@ -303,14 +310,44 @@ def test_a_target_inside_a_periodic_obstacles_sweep_is_not_parked_at(setting):
     # first leg is still near its start: with a 1 s parking check the leg arrives between its
     # visits and is accepted; parking through a whole period finds none (it would be hit there).
     _, problem = setting
-    prediction = _periodic_visitor(at=[0.46, -0.29, 0.5], far=[1.6, 0.0, 0.5])
+    prediction = _periodic_visitor(at=GOAL_TOOL, far=[1.6, 0.0, 0.5])
     # (A search budget no load can exhaust: the answers are the geometry's, not the machine's.)
     short = _dut(setting, park_through_period=False, search_budget_s=10.0)
     assert short._park_horizon(prediction) == 1.0
     assert short._search(problem.start_q, 0.0, 0.05, 1, prediction) is not None
-    through = _dut(setting, park_through_period=True, search_budget_s=10.0)
+    through = _dut(setting, park_through_period=True, visit_between_passes=False, search_budget_s=10.0)
     assert through._park_horizon(prediction) == pytest.approx(8.0)
     assert through._search(problem.start_q, 0.0, 0.05, 1, prediction) is None
     # Its visits elsewhere (beyond the goal's reach): the leg is accepted either way.
     elsewhere = _periodic_visitor(at=[1.2, 0.6, 0.5], far=[1.6, 0.0, 0.5])
     assert through._search(problem.start_q, 0.0, 0.05, 1, elsewhere) is not None
+
+
+def test_a_target_inside_a_periodic_sweep_is_visited_between_passes_when_the_next_leg_can_leave(setting):
+    # The cylinder at the goal for 1 s in every 8, as above: parking there through the period
+    # is refused, but the leg back to the start pose can leave the goal well before the next
+    # visit (8.5 s), and the start pose stays clear all period: the leg is accepted, knowing
+    # how long the goal stays clear after it arrives.
+    _, problem = setting
+    far = [1.6, 0.0, 0.5]
+    dut = _dut(setting, park_through_period=True, visit_between_passes=True, search_budget_s=10.0,
+               way_out_budget_s=10.0)
+    at_goal = _periodic_visitor(at=GOAL_TOOL, far=far)
+    found = dut._search(problem.start_q, 0.0, 0.05, 1, at_goal)
+    assert found is not None
+    candidate, _, arrival = found
+    assert arrival < 8.5 - dut._settings.hold_horizon_s
+    assert dut.last_search_way_out == pytest.approx(8.5 - arrival, abs=0.3)
+    goal_q = candidate.motion.qs[-1]
+    assert dut._way_out(goal_q, 1, arrival, 8.5, at_goal.capped(1.0), deadline=np.inf)
+    # ... but only if it can leave after its own decision (a guess, 0.05 s fixed here, and a
+    # tick) and still when it leaves WAY_OUT_SLACK_S (0.5 s) later than that.
+    first = arrival + 0.05 + dut._settings.recheck_period_s
+    assert not dut._way_out(goal_q, 1, arrival, first + 0.3, at_goal.capped(1.0), deadline=np.inf)
+    assert dut._way_out(goal_q, 1, arrival, first + 0.55, at_goal.capped(1.0), deadline=np.inf)
+    # The cylinder also at the start pose for 1 s of each period: the way out cannot park
+    # there through a period, so there is none, and the leg is refused.
+    both = _periodic_visitor(at=GOAL_TOOL, far=far, more_visits=[(START_TOOL, (4.5, 5.5))])
+    assert not dut._way_out(goal_q, 1, arrival, 8.5, both.capped(1.0), deadline=np.inf)
+    assert dut._search(problem.start_q, 0.0, 0.05, 1, both) is None
+    assert dut.last_search_way_out is None
