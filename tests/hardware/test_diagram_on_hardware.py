@@ -67,7 +67,10 @@ def test_killing_the_driver_faults_the_diagram_within_its_threshold(procs, lcm_u
     began = time.monotonic()
     diagram = _diagram(procs, lcm_url, out, 30)
     assert arm.wait_for_event(mode_is("tracking"), timeout=30, after=began) is not None
-    time.sleep(1.0)
+    # Killed mid-leg, so the last status is where the measured joints last changed: the first
+    # leg is planned on the simulation thread (0.8 s here), and 1 s after tracking began CI
+    # once killed it before the arm had moved at all.
+    time.sleep(3.0)
     driver.kill()
     assert diagram.wait(timeout=30) == 3  # a hardware fault ends the run with its own exit code
     assert any("hardware fault" in line and "stale" in line for line in diagram.stderr), diagram.stderr[-3:]
@@ -75,7 +78,9 @@ def test_killing_the_driver_faults_the_diagram_within_its_threshold(procs, lcm_u
     assert "stale" in summary["station_fault"]
     t, _, meas = _rows(out)
     changed = np.flatnonzero(np.any(np.abs(np.diff(meas, axis=0)) > 1e-9, axis=1))
-    last_status = t[changed[-1] + 1] if len(changed) else t[0]
+    assert len(changed), f"the arm had not moved when the driver was killed (run ended at {t[-1]:.2f} s): " \
+        "the last status cannot be timed"
+    last_status = t[changed[-1] + 1]
     reaction = summary["duration_run_s"] - last_status
     # The stale status is noticed at the diagram's first tick after the timeout: a leg being
     # planned on the simulation thread then (its wall time is in legs.json; 0.5 s on this slow
