@@ -146,6 +146,13 @@ def _shift(segments, dt):
     return [dataclasses.replace(s, t0=s.t0 + dt, t1=s.t1 + dt) for s in segments]
 
 
+def _tried_first(order: list, motion: SampledMotion, conflict) -> list:
+    """The sample indices to check first next time (SpaceTimeChecker.first_conflict's `order`):
+    the one where this motion failed, then the last few that did."""
+    k = int(np.searchsorted(motion.times, conflict.time_s))
+    return [k] + [i for i in order if i != k][:4]
+
+
 def _truncate(command: JointCommandTrajectory, t: float) -> list:
     """The command's segments up to time t (what already runs stays as it is)."""
     kept = []
@@ -530,9 +537,9 @@ class PredictiveCyclePlanner(LeafSystem):
                 start = t_ready + delay
                 if best is not None and start + candidate.duration_s >= best[2]:
                     break
+                arrival = start + candidate.duration_s
                 wait = self._checker.hold(q_start, t_ready, start) if delay > 0 else None
-                parked = self._checker.hold(candidate.motion.qs[-1], start + candidate.duration_s,
-                                            start + candidate.duration_s + park_s)
+                parked = self._checker.hold(candidate.motion.qs[-1], arrival, arrival + park_s)
                 leg = candidate.motion.shifted(start)
                 part, way_out_s = "leg", None
                 conflict = self._checker.first_conflict(leg, prediction, candidate.margins, cache, order)
@@ -542,7 +549,6 @@ class PredictiveCyclePlanner(LeafSystem):
                 if conflict is None:
                     part, conflict = "parking", self._checker.first_conflict(parked, prediction,
                                                                              settings.react_margin_m)
-                    arrival = start + candidate.duration_s
                     if conflict is not None and visit and conflict.time_s - arrival >= settings.hold_horizon_s \
                             and way_out_left > 0:
                         # A periodic obstacle comes back to the target: visit it between its
@@ -550,7 +556,7 @@ class PredictiveCyclePlanner(LeafSystem):
                         # budget: within the delay search's, it found none on this machine.)
                         checking = time.perf_counter()
                         if self._way_out(candidate.motion.qs[-1], target_index, arrival, conflict.time_s,
-                                         prediction, checking + way_out_left):
+                                         prediction, park_s=park_s, deadline=checking + way_out_left):
                             conflict, way_out_s = None, round(conflict.time_s - arrival, 2)
                         else:
                             part = "way_out"
@@ -564,28 +570,26 @@ class PredictiveCyclePlanner(LeafSystem):
                     self.last_search_failure = (part, round(conflict.time_s - t_ready, 2),
                                                 round(conflict.slack_m, 3))
                 if conflict is None:
-                    best = (candidate, delay, start + candidate.duration_s)
+                    best = (candidate, delay, arrival)
                     self.last_search_way_out = way_out_s
                     self._found_direct = True
                     break
-                k = int(np.searchsorted(leg.times, conflict.time_s))
-                order = [k] + [i for i in order if i != k][:4]
+                order = _tried_first(order, leg, conflict)
                 delay += settings.wait_step_s
         return best
 
-    def _way_out(self, q_target, target_index: int, arrival_s: float, leave_by_s: float, prediction,
-                 deadline: float) -> bool:
+    def _way_out(self, q_target, target_index: int, arrival_s: float, leave_by_s: float, prediction, *,
+                 park_s: float, deadline: float) -> bool:
         """The leg on from q_target to the target after target_index (the static-scene path,
         cached) can leave after arrival_s, once its own decision has been made (one guess and a
         tick), and before leave_by_s, keeping accept_margin on its way and parked at its end for
-        the park horizon (the wait at q_target before leave_by_s is clear: the caller's check);
+        park_s (the search's park horizon; the wait at q_target before leave_by_s is clear: the caller's check);
         and so for every start up to WAY_OUT_SLACK_S later than the first (a decision at the
         target that comes late still gets out). Stops at `deadline` (wall time) with False."""
         settings = self._settings
         leg = self._static_candidate(q_target, (target_index + 1) % len(self._targets), toppra=True)
         if leg is None:
             return False
-        park_s = self._park_horizon(prediction)
         cache, order = {}, []
         start = arrival_s + self._guess(self.metrics.replan_walls) + settings.recheck_period_s
         clear_since = None  # the first start of the current run of clear starts
@@ -597,8 +601,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 conflict = self._checker.first_conflict(self._checker.hold(leg.motion.qs[-1], end, end + park_s),
                                                         prediction, settings.react_margin_m)
             else:
-                k = int(np.searchsorted(motion.times, conflict.time_s))
-                order = [k] + [i for i in order if i != k][:4]
+                order = _tried_first(order, motion, conflict)
             clear_since = None if conflict is not None else start if clear_since is None else clear_since
             if clear_since is not None and start - clear_since >= WAY_OUT_SLACK_S - 1e-9:
                 return True

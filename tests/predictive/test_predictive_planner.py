@@ -339,15 +339,16 @@ def test_a_target_inside_a_periodic_sweep_is_visited_between_passes_when_the_nex
     assert arrival < 8.5 - dut._settings.hold_horizon_s
     assert dut.last_search_way_out == pytest.approx(8.5 - arrival, abs=0.3)
     goal_q = candidate.motion.qs[-1]
-    assert dut._way_out(goal_q, 1, arrival, 8.5, at_goal.capped(1.0), deadline=np.inf)
+    park_s = dut._park_horizon(at_goal)  # the whole 8 s period
+    assert dut._way_out(goal_q, 1, arrival, 8.5, at_goal.capped(1.0), park_s=park_s, deadline=np.inf)
     # ... but only if it can leave after its own decision (a guess, 0.05 s fixed here, and a
     # tick) and still when it leaves WAY_OUT_SLACK_S (0.5 s) later than that.
     first = arrival + 0.05 + dut._settings.recheck_period_s
-    assert not dut._way_out(goal_q, 1, arrival, first + 0.3, at_goal.capped(1.0), deadline=np.inf)
-    assert dut._way_out(goal_q, 1, arrival, first + 0.55, at_goal.capped(1.0), deadline=np.inf)
+    assert not dut._way_out(goal_q, 1, arrival, first + 0.3, at_goal.capped(1.0), park_s=park_s, deadline=np.inf)
+    assert dut._way_out(goal_q, 1, arrival, first + 0.55, at_goal.capped(1.0), park_s=park_s, deadline=np.inf)
     # The cylinder also at the start pose for 1 s of each period: the way out cannot park
     # there through a period, so there is none, and the leg is refused.
     both = _periodic_visitor(at=GOAL_TOOL, far=far, more_visits=[(START_TOOL, (4.5, 5.5))])
-    assert not dut._way_out(goal_q, 1, arrival, 8.5, both.capped(1.0), deadline=np.inf)
+    assert not dut._way_out(goal_q, 1, arrival, 8.5, both.capped(1.0), park_s=park_s, deadline=np.inf)
     assert dut._search(problem.start_q, 0.0, 0.05, 1, both) is None
     assert dut.last_search_way_out is None
