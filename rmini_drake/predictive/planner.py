@@ -56,6 +56,7 @@ RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (t
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
+LATE_JUDGE_S = 0.05  # a late retreat from rest is judged again within this, and leaves after it
 
 
 @dataclass(frozen=True)
@@ -782,6 +783,24 @@ class PredictiveCyclePlanner(LeafSystem):
             if kind in ("retreat", "unsafe_retreat") and retreat and (surprise_retreat or latency <= 2 * guess):
                 retreat = straight_segments([stop.stop_q, retreat[-1].q_hold], stop.stop_time_s, self._full_v,
                                             self._brake_a)
+            elif kind in ("retreat", "unsafe_retreat") and retreat and t >= old.end_time \
+                    and not np.any(old.velocity(t)):
+                # From rest nothing about the start is stale, only its timing: braking would leave
+                # the arm where the conflict was predicted. The retreat leaving LATE_JUDGE_S after
+                # the decision takes effect (that long is left for judging it) goes if it stays
+                # predicted-clear longer than staying would.
+                leave = stop.stop_time_s + LATE_JUDGE_S
+                judging = time.perf_counter()
+                retimed = straight_segments([stop.stop_q, retreat[-1].q_hold], leave, self._full_v, self._brake_a)
+                end = retimed[-1].t1 + settings.hold_horizon_s
+                go = self._clear_until(self._concat(self._checker.hold(stop.stop_q, t, leave), self._checker.sample(
+                    JointCommandTrajectory(retimed), leave, end)), prediction)
+                stay = self._clear_until(self._checker.hold(stop.stop_q, t, end), prediction)
+                if go > stay and time.perf_counter() - judging <= LATE_JUDGE_S:
+                    prefix = prefix + [TimedSegment(stop.stop_time_s, leave, None, stop.stop_q)]
+                    retreat = retimed
+                else:
+                    kind, found, retreat = "late_stop", None, None
             else:
                 kind, found, retreat = "late_stop", None, None
         self.metrics.events.append((t, kind, f"predicted conflict at t = {conflict.time_s:.2f} s with obstacle "

@@ -352,3 +352,38 @@ def test_a_target_inside_a_periodic_sweep_is_visited_between_passes_when_the_nex
     assert not dut._way_out(goal_q, 1, arrival, 8.5, both.capped(1.0), park_s=park_s, deadline=np.inf)
     assert dut._search(problem.start_q, 0.0, 0.05, 1, both) is None
     assert dut.last_search_way_out is None
+
+
+def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_dropped(setting):
+    # Every reaction here takes longer than twice its guess (guessed at 0.1 ms, measured
+    # latency): a retreat judged for an on-time start used to be replaced by a brake, which for
+    # an arm at rest means staying where the conflict was predicted. The arm rests at the start
+    # pose (perception not ok: no leg starts) and an obstacle closes on it at 0.3 m/s: the
+    # retreat, re-timed to leave LATE_JUDGE_S after the late decision takes effect and clear
+    # longer than staying, goes.
+    from rmini_drake.predictive.planner import LATE_JUDGE_S
+    _, problem = setting
+    dut = _dut(setting)
+    dut._latency_model = "measured"
+    dut._reaction_guess = lambda: 1e-4
+    context = dut.CreateDefaultContext()
+    dut.GetInputPort("position_measured").FixValue(context, np.zeros(6))
+    dut.GetInputPort("perception_ok").FixValue(context, [0.0])
+    closing = ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([0.43, 0.95, 0.5]), np.array([0.0, -0.3, 0.0]),
+                                                  0.003, 0.01, 0.4, 0.2, 0.01, 3.0),))
+    simulator = _run(dut, closing, 1.5, context, Simulator(dut, context))
+    kinds = [e[1] for e in dut.metrics.events]
+    assert dut.metrics.retreats >= 1, kinds
+    at = next(e[0] for e in dut.metrics.events if e[1] in ("retreat", "unsafe_retreat"))
+    command = dut.cycle_state(simulator.get_context()).command
+    times, q = _samples(command, 0.0, command.end_time)
+    moving = np.flatnonzero(np.any(np.abs(q - problem.start_q) > 1e-9, axis=1))
+    assert len(moving), "the retreat never left the start pose"
+    leaves = times[moving[0]]
+    assert leaves >= at + LATE_JUDGE_S, "it must not leave before the late decision took effect and was judged"
+    assert not np.allclose(command.final_position, problem.start_q)
+    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
+    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
+    description = problem.ik.kinematics.description
+    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
+    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
