@@ -355,8 +355,8 @@ def test_a_target_inside_a_periodic_sweep_is_visited_between_passes_when_the_nex
 
 
 def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_dropped(setting):
-    # Every reaction here takes longer than twice its guess (guessed at 0.1 ms, measured
-    # latency): a retreat judged for an on-time start used to be replaced by a brake, which for
+    # Every reaction here takes longer than twice its guess (guessed at 0.1 ms, taking 0.2 s):
+    # a retreat judged for an on-time start used to be replaced by a brake, which for
     # an arm at rest means staying where the conflict was predicted. The arm rests at the start
     # pose (perception not ok: no leg starts) and an obstacle closes on it at 0.3 m/s: the
     # retreat, re-timed to leave LATE_JUDGE_S after the late decision takes effect and clear
@@ -364,8 +364,8 @@ def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_
     from rmini_drake.predictive.planner import LATE_JUDGE_S
     _, problem = setting
     dut = _dut(setting)
-    dut._latency_model = "measured"
     dut._reaction_guess = lambda: 1e-4
+    dut._latency = lambda wall: 0.2
     context = dut.CreateDefaultContext()
     dut.GetInputPort("position_measured").FixValue(context, np.zeros(6))
     dut.GetInputPort("perception_ok").FixValue(context, [0.0])
@@ -380,10 +380,11 @@ def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_
     moving = np.flatnonzero(np.any(np.abs(q - problem.start_q) > 1e-9, axis=1))
     assert len(moving), "the retreat never left the start pose"
     leaves = times[moving[0]]
-    assert leaves >= at + LATE_JUDGE_S, "it must not leave before the late decision took effect and was judged"
-    assert not np.allclose(command.final_position, problem.start_q)
+    assert leaves >= at + 0.2 + LATE_JUDGE_S, "it must not leave before the late decision took effect and was judged"
+    assert np.max(np.abs(q - problem.start_q)) > 0.1  # away, not a twitch
     velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
     acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
     description = problem.ik.kinematics.description
     assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
     assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+
