@@ -51,6 +51,7 @@ from rmini_drake.predictive.spacetime import MAX_SAMPLE_MOTION_M, SampledMotion,
 from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
+FORESEEN_RADIUS_M = 0.25  # ... but a conflict predicted this tightly, when it comes, is foreseen all the same
 END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start or goal pose is near
 RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
@@ -673,7 +674,7 @@ class PredictiveCyclePlanner(LeafSystem):
         found = None
         # A surprise (an obstacle whose motion is not known yet) skips the search: it could not
         # be foreseen safe anyway, and the time it takes is charged before the arm moves away.
-        surprised = s.origin_q is not None and self._surprised(t, prediction, stop.stop_q)
+        surprised = s.origin_q is not None and self._surprised(t, prediction, stop.stop_q, conflict)
         if conflict.time_s - t > settings.urgent_s and not surprised:
             found = self._search(stop.stop_q, t, stop.stop_time_s, s.next_target, prediction, prefix_motion)
             kind = "replan" if found is not None else None
@@ -853,11 +854,14 @@ class PredictiveCyclePlanner(LeafSystem):
         margins[first:first + len(times)] += travel
         return motion, margins
 
-    def _surprised(self, t: float, prediction, q) -> bool:
+    def _surprised(self, t: float, prediction, q, conflict) -> bool:
         """Some obstacle's predicted radius one reaction horizon ahead exceeds its distance
-        from the arm: its motion is not known well enough for any plan to be foreseen safe."""
-        centres, radii = prediction.at([t, t + self._settings.react_horizon_s])
-        if not len(radii[0]):
+        from the arm: its motion is not known well enough for any plan to be foreseen safe.
+        Not when the conflict itself is predicted with a radius within FORESEEN_RADIUS_M: an
+        obstacle whose acceleration is not learnt yet is wide a second ahead, yet it is known
+        to be heading into the arm in the next few tenths (holding still for it was hit)."""
+        centres, radii = prediction.at([t, t + self._settings.react_horizon_s, max(t, conflict.time_s)])
+        if not len(radii[0]) or radii[2][conflict.obstacle] <= FORESEEN_RADIUS_M:
             return False
         now = self._checker.distances(q, centres[0])
         return bool(np.any(np.isfinite(radii[1]) & (radii[1] > SURPRISE_RADIUS_M) & (now < radii[1])))

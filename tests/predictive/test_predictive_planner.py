@@ -388,3 +388,28 @@ def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_
     assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
     assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
 
+
+def test_a_conflict_predicted_tightly_is_foreseen_though_the_prediction_a_second_on_is_wide(setting):
+    # An obstacle whose acceleration is not learnt yet (bound 2 m/s^2: half a metre wide a
+    # second ahead) heading into the arm at rest at the start pose at 0.5 m/s: the conflict
+    # comes within a few tenths, where the prediction is a few centimetres wide. That is
+    # foreseen (ranked like any other conflict), not a surprise to hold still for; an obstacle
+    # standing off whose velocity is unknown (one measurement) is a surprise.
+    from rmini_drake.predictive.planner import FORESEEN_RADIUS_M, SURPRISE_RADIUS_M
+    _, problem = setting
+    dut = _dut(setting)
+    q = problem.start_q
+    heading_in = ScenePrediction((ObstaclePrediction(0, True, 1.0, np.array([0.43, 0.45, 0.5]),
+                                                     np.array([0.0, -0.5, 0.0]), 0.003, 0.01, 0.6, 2.0, 0.01, 3.0),))
+    hold = dut._checker.hold(q, 1.0, 2.0)
+    conflict = dut._checker.first_conflict(hold, heading_in, dut._settings.react_margin_m)
+    assert conflict is not None and conflict.time_s < 1.5
+    _, radii = heading_in.at([1.0 + dut._settings.react_horizon_s, conflict.time_s])
+    assert radii[0][0] > SURPRISE_RADIUS_M and radii[1][0] <= FORESEEN_RADIUS_M
+    assert not dut._surprised(1.0, heading_in, q, conflict)
+    unknown = ScenePrediction((ObstaclePrediction(0, True, 1.0, np.array([0.43, 0.7, 0.5]), np.zeros(3),
+                                                  0.003, 2.0, 0.2, 0.2, 0.01, 3.0),))
+    conflict = dut._checker.first_conflict(hold, unknown, dut._settings.react_margin_m)
+    assert conflict is not None
+    assert dut._surprised(1.0, unknown, q, conflict)
+
