@@ -663,6 +663,7 @@ class PredictiveCyclePlanner(LeafSystem):
         guess = self._reaction_guess()
         t_eff = t + guess
         old = s.command
+        at_rest = t >= old.end_time and not np.any(old.velocity(t))
         stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
         prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
         prefix_motion = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
@@ -760,7 +761,6 @@ class PredictiveCyclePlanner(LeafSystem):
                 if stop_rank >= retreat_rank:
                     kind = "unsafe_stop"
                 # Already doing it (heading for that refuge, or at rest): do not brake and restart.
-                at_rest = t >= old.end_time and not np.any(old.velocity(t))
                 if (kind == "unsafe_retreat" and np.allclose(old.final_position, retreat[-1].q_hold)) \
                         or (kind == "unsafe_stop" and at_rest):
                     self._quiet_until = t + settings.keep_cooldown_s
@@ -784,8 +784,7 @@ class PredictiveCyclePlanner(LeafSystem):
             if kind in ("retreat", "unsafe_retreat") and retreat and (surprise_retreat or latency <= 2 * guess):
                 retreat = straight_segments([stop.stop_q, retreat[-1].q_hold], stop.stop_time_s, self._full_v,
                                             self._brake_a)
-            elif kind in ("retreat", "unsafe_retreat") and retreat and t >= old.end_time \
-                    and not np.any(old.velocity(t)):
+            elif kind in ("retreat", "unsafe_retreat") and retreat and at_rest:
                 # From rest nothing about the start is stale, only its timing: braking would leave
                 # the arm where the conflict was predicted. The retreat leaving LATE_JUDGE_S after
                 # the decision takes effect (that long is left for judging it) goes if it stays
