@@ -2,10 +2,11 @@
 
 A trajectory is sampled in time so that, between two samples, no point of the arm moves
 more than `MAX_SAMPLE_MOTION_M` (the model's displacement bound) and no more than
-`MAX_SAMPLE_DT_S` passes. At each sample the arm is placed at q(t) and every obstacle's
-shape at its predicted centre for t; Drake's signed-distance query gives the clearance d,
-and the sample passes when d >= r(t) + margin + allowance, with r the prediction's radius
-(the largest of the sample and its neighbours) and the allowance half of the arm's and the
+`MAX_SAMPLE_DT_S` passes (or a multiple of both, `coarseness`, where motions are only
+ranked). At each sample the arm is placed at q(t) and every obstacle's shape at its
+predicted centre for t; Drake's signed-distance query gives the clearance d, and the
+sample passes when d >= r(t) + margin + allowance, with r the prediction's radius (the
+largest of the sample and its neighbours) and the allowance half of the arm's and the
 centre's motion to the neighbouring samples: what lies between samples is covered too.
 
 Distances are cached per sample: when only the obstacle moves (a leg tried with another
@@ -71,12 +72,14 @@ class SpaceTimeChecker:
         self._bounds = np.asarray(world.displacement_bounds, dtype=float)
         self.queries = 0
 
-    def sample(self, trajectory, t0: float, t1: float) -> SampledMotion:
-        """Samples `trajectory` (value(t), velocity(t)) over [t0, t1] at the checking resolution."""
+    def sample(self, trajectory, t0: float, t1: float, *, coarseness: float = 1.0) -> SampledMotion:
+        """Samples `trajectory` (value(t), velocity(t)) over [t0, t1] at the checking resolution
+        (coarseness times coarser: still sound, each sample keeping half its neighbours' motion)."""
+        max_dt, max_motion = coarseness * MAX_SAMPLE_DT_S, coarseness * MAX_SAMPLE_MOTION_M
         times, t = [t0], t0
         while t < t1 - 1e-9:
             speed = float(self._bounds @ np.abs(trajectory.velocity(t)))
-            dt = MAX_SAMPLE_DT_S if speed < 1e-9 else min(MAX_SAMPLE_DT_S, MAX_SAMPLE_MOTION_M / speed)
+            dt = max_dt if speed < 1e-9 else min(max_dt, max_motion / speed)
             t = min(t1, t + max(dt, 1e-3))
             times.append(t)
         return self._sampled(np.array(times), trajectory.value)
@@ -99,8 +102,9 @@ class SpaceTimeChecker:
         """Bound on any arm point's distance between pose q and each of qs (m)."""
         return np.abs(np.atleast_2d(qs) - np.asarray(q, dtype=float)) @ self._bounds
 
-    def hold(self, q, t0: float, t1: float) -> SampledMotion:
-        times = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / MAX_SAMPLE_DT_S)) + 1))
+    def hold(self, q, t0: float, t1: float, *, coarseness: float = 1.0) -> SampledMotion:
+        """q held from t0 to t1, sampled at the checking resolution (or coarseness times coarser)."""
+        times = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / (coarseness * MAX_SAMPLE_DT_S))) + 1))
         q = np.asarray(q, dtype=float)
         return SampledMotion(times, np.tile(q, (len(times), 1)), np.zeros(len(times) - 1), lambda _t: q, at_rest=True)
 
@@ -164,7 +168,7 @@ class SpaceTimeChecker:
 
     def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                        cache: dict | None = None, order: list[int] | None = None, depth: int = 0,
-                       keys=None) -> Conflict | None:
+                       keys=None, requirements=None) -> Conflict | None:
         """The earliest-checked failing sample, or None when the whole motion keeps clear.
 
         margin_m: one margin, or one per sample (a sample's finer refinement keeps its own).
@@ -173,8 +177,10 @@ class SpaceTimeChecker:
         (other obstacle times or a newer prediction); keys: one per sample (default: the sample
         index), naming the joint sample it holds; order: sample indices to try first (where a similar
         motion failed), so a failing motion is usually rejected after one query.
+        requirements: `_requirements(motion, prediction, margin_m)` already worked out (for
+        another motion with the same times and arm steps: see parked_clear_until).
         """
-        centres, needed, bare = self._requirements(motion, prediction, margin_m)
+        centres, needed, bare = requirements or self._requirements(motion, prediction, margin_m)
         n = len(motion.times)
         if needed.shape[1] == 0:
             return None
@@ -216,6 +222,23 @@ class SpaceTimeChecker:
                     continue  # only the between-samples allowance failed, and finer samples pass
                 return Conflict(float(motion.times[k]), j, float(slack[j]))
         return None
+
+    def parked_clear_until(self, poses, t0: float, t1: float, prediction: ScenePrediction, margin_m: float, *,
+                           coarseness: float = 1.0, refine: bool = True) -> list[float]:
+        """For each pose held from t0 to t1: when it first comes within margin_m of the predicted
+        occupancy (inf: never). The holds share their sample times, so the predicted centres
+        and what each sample must keep are worked out once for all of them.
+        refine=False: a sample failing only by the obstacles' travel to its neighbours is not
+        refined (the answer may come a sample sooner), for ranking poses cheaply: refinement was
+        most of the time of scoring two dozen refuges."""
+        holds = [self.hold(q, t0, t1, coarseness=coarseness) for q in poses]
+        if not refine:
+            holds = [SampledMotion(h.times, h.qs, h.arm_step_m, None, at_rest=True) for h in holds]
+        if not holds:
+            return []
+        shared = self._requirements(holds[0], prediction, margin_m)
+        conflicts = [self.first_conflict(hold, prediction, margin_m, requirements=shared) for hold in holds]
+        return [np.inf if c is None else c.time_s for c in conflicts]
 
     def _refined_clear(self, motion: SampledMotion, k: int, prediction, margin_m: float, depth: int,
                        cache: dict | None = None, key=None) -> bool:

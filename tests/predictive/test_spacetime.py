@@ -299,3 +299,47 @@ def test_samples_proved_clear_by_a_measured_one_skip_their_query_and_change_no_a
         every_sample.intrusion(motion, prediction, MARGIN_M), abs=1e-12)
     if prediction is FAR_SLOW:
         assert conflict is None and dut.queries < len(motion.times) / 4
+
+
+POSES = [HOME, TURNED, HOME + np.array([-np.pi / 2, 0, 0, 0, 0, 0]), HOME + np.array([0, -0.4, 0.3, 0, 0, 0])]
+
+
+@pytest.mark.parametrize("prediction", [FAR_SLOW, APPROACHING, CROSSING], ids=["far", "approaching", "crossing"])
+def test_parked_poses_scored_together_get_each_pose_own_hold_answer(dut, prediction):
+    # Scoring poses together shares the prediction's arrays between their holds; each answer
+    # is the one that pose's own hold check gives.
+    together = dut.parked_clear_until(POSES, 0.0, 3.0, prediction, MARGIN_M)
+    alone = [dut.first_conflict(dut.hold(q, 0.0, 3.0), prediction, MARGIN_M) for q in POSES]
+    assert together == [np.inf if c is None else c.time_s for c in alone]
+    if prediction is APPROACHING:
+        assert np.isfinite(together[0])  # the obstacle arrives where HOME holds
+
+
+@pytest.mark.parametrize("prediction", [FAR_SLOW, APPROACHING, CROSSING], ids=["far", "approaching", "crossing"])
+def test_coarse_unrefined_scores_are_within_one_coarse_sample_of_the_fine_ones(dut, prediction):
+    # The cheap scoring a reaction ranks refuges by: half the samples, each keeping half the
+    # obstacle's travel to its neighbours, near misses not refined.
+    fine = dut.parked_clear_until(POSES, 0.0, 3.0, prediction, MARGIN_M)
+    coarse = dut.parked_clear_until(POSES, 0.0, 3.0, prediction, MARGIN_M, coarseness=2.0, refine=False)
+    step = 2.0 * MAX_SAMPLE_DT_S
+    assert all(c == f or abs(c - f) <= step + 1e-9 for c, f in zip(coarse, fine))
+    if prediction is FAR_SLOW:
+        assert coarse == fine == [np.inf] * len(POSES)
+    else:
+        assert any(np.isfinite(coarse))
+
+
+def test_coarser_samples_are_fewer_and_a_motion_they_pass_is_clear_at_every_fine_sample(dut):
+    trajectory = JointCommandTrajectory(straight_segments([HOME, TURNED], 0.0, np.full(6, 1.0), np.full(6, 2.0)))
+    fine = dut.sample(trajectory, 0.0, trajectory.end_time)
+    coarse = dut.sample(trajectory, 0.0, trajectory.end_time, coarseness=2.0)
+    assert len(coarse.times) < 0.6 * len(fine.times)
+    assert np.max(coarse.arm_step_m) <= 2.5 * np.max(fine.arm_step_m)
+    assert len(dut.hold(HOME, 0.0, 2.0, coarseness=2.0).times) < 0.6 * len(dut.hold(HOME, 0.0, 2.0).times)
+    # An obstacle standing 0.2 m off the turn's path (|c| = 0.6 m, the wrist sweeps radius 0.39):
+    # the coarse check passes it, and so does every sample 4x finer, without any allowance.
+    beside = _prediction([0.42, 0.42, 0.5])
+    assert dut.first_conflict(coarse, beside, MARGIN_M) is None
+    dense = dut.sample(trajectory, 0.0, trajectory.end_time, coarseness=0.25)
+    _, bare = dut.requirements(dense, beside, MARGIN_M, allowance=False)
+    assert all(dut.distances(q, [np.array([0.42, 0.42, 0.5])])[0] >= need[0] for q, need in zip(dense.qs, bare))
