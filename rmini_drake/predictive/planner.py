@@ -87,6 +87,14 @@ class PredictiveSettings:
     react_margin_m: float = 0.005  # the committed command is replaced below this
     retry_delay_s: float = 0.1
     refuge_count: int = 24
+    # Refuges, and the reactions to a conflict nothing avoids, are ranked on motions sampled
+    # this many times more coarsely than they are checked (each sample still keeps half its
+    # neighbours' motion; near misses are not refined: a clear-until time within a coarse
+    # sample of the full check's). Safety is still decided at full resolution: the best
+    # refuges' retreats, and whatever is committed as predicted-safe. 1: rank at full
+    # resolution, refining near misses (before; scoring and ranking were 3/4 of a reaction's
+    # time: rmini_drake.benchmarks.reaction_ab).
+    ranking_coarseness: float = 2.0
     brake_acceleration_fraction: float = 0.9  # of the model's full acceleration limits
     # The arm farther than this behind the command (0: never checked): hold where it is. On
     # the arm a tick longer than the driver's command expiry stops it while the diagram's
@@ -669,7 +677,11 @@ class PredictiveCyclePlanner(LeafSystem):
         prefix_motion = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
         kind = None
         hold = self._checker.hold(stop.stop_q, stop.stop_time_s, stop.stop_time_s + settings.hold_horizon_s)
-        prefix_clear = self._checker.first_conflict(prefix_motion, prediction, settings.react_margin_m) is None
+        # The prefix's distances (samples and prediction the same for every motion that begins
+        # with it: the stop, the retreats, their ranking) are measured once.
+        prefix_distances = {}
+        prefix_clear = self._checker.first_conflict(prefix_motion, prediction, settings.react_margin_m,
+                                                    cache=prefix_distances) is None
         # 1. replan from the stop to the same target (skipped when the conflict is imminent:
         #    the cheap reactions come first then).
         found = None
@@ -701,7 +713,8 @@ class PredictiveCyclePlanner(LeafSystem):
             kind = "unsafe_retreat"
         surprise_retreat = kind == "unsafe_retreat"
         if kind is None:
-            retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q)
+            retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q,
+                                                         prefix_distances)
             # When the retreat leaves is known only to within one reaction guess (a slow tick
             # under load re-times it from a later brake point): it must clear the obstacles for
             # every start in that window, not just two (one timed to cross ahead of a box and one
@@ -723,31 +736,37 @@ class PredictiveCyclePlanner(LeafSystem):
                 # stop judged over its first second beat a retreat judged over three, and a
                 # slow arm stopped in the cylinder's stroke was hit).
                 horizon_end = max(t + settings.react_horizon_s, retreat[-1].t1) + settings.hold_horizon_s
-                keep_motion = self._checker.sample(old, t, horizon_end)
+                coarse = settings.ranking_coarseness
+                keep_motion = self._checker.sample(old, t, horizon_end, coarseness=coarse)
+                if coarse > 1:  # not refined either, like the concatenated motions
+                    keep_motion = dataclasses.replace(keep_motion, evaluate=None)
                 stop_motion = self._concat(prefix_motion, self._checker.hold(stop.stop_q, stop.stop_time_s,
-                                                                             horizon_end))
+                                                                             horizon_end, coarseness=coarse))
                 retreat_motion = self._concat(prefix_motion, self._checker.sample(
-                    JointCommandTrajectory(retreat), stop.stop_time_s, horizon_end))
-                if window_motion.times[-1] < horizon_end:  # ranked over the same span as the others
-                    window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction,
-                                                                       guess, until=horizon_end)
+                    JointCommandTrajectory(retreat), stop.stop_time_s, horizon_end, coarseness=coarse))
+                # (ranked over the same span as the others, as coarsely)
+                window_motion, window_margins = self._start_window(stop, prefix_motion, retreat, prediction,
+                                                                   guess, until=horizon_end, coarseness=coarse)
                 to_origin = s.origin_q is not None and np.allclose(retreat[-1].q_hold, s.origin_q)
                 bucket = settings.fallback_bucket_s
 
-                def rank(motion, preference, margins=settings.react_margin_m):
+                def rank(motion, preference, margins=settings.react_margin_m, after_prefix=True):
                     # Less intrusion into the predicted occupancy within urgent_s (depth x time,
                     # summed over every obstacle, in 1 mm s steps) first: there the prediction is
                     # nearly certain, and far-future uncertainty must not outweigh it (a leg kept
                     # for least total intrusion drove into a conflict 0.3 s away). Then the
                     # intrusion over the whole span, later first conflict, preference. (Each
-                    # check reuses the distances measured before it.)
-                    distances = {}
+                    # check reuses the distances measured before it, the prefix's those of every check.)
+                    distances = dict(prefix_distances) if after_prefix else {}
                     near = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances,
                                                             until_s=t + settings.urgent_s) / 1e-3)
                     intrusion = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances) / 1e-3)
                     until = self._clear_until(motion, prediction, distances, margins)
+                    if after_prefix:
+                        prefix_distances.update((k, distances[k]) for k in range(len(prefix_motion.times))
+                                                if k in distances)
                     return (-near, -intrusion, np.floor(min(until, 1e6) / bucket), preference)
-                keep_rank = rank(keep_motion, 1)
+                keep_rank = rank(keep_motion, 1, after_prefix=False)
                 stop_rank = rank(stop_motion, 2)
                 retreat_rank = min(rank(retreat_motion, 3 if to_origin else 0),
                                    rank(window_motion, 3 if to_origin else 0, window_margins))
@@ -826,18 +845,20 @@ class PredictiveCyclePlanner(LeafSystem):
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
 
-    def _start_window(self, stop, prefix_motion, retreat: list, prediction, window_s: float, until: float = -np.inf):
+    def _start_window(self, stop, prefix_motion, retreat: list, prediction, window_s: float, until: float = -np.inf,
+                      coarseness: float = 1.0):
         """The retreat leaving half of window_s late (after the prefix, parked at the stop until
         then; parked at its refuge for hold_horizon_s, or until `until`), and per-sample margins:
         react_margin plus, where the arm moves, how far each obstacle's predicted centre travels
-        in half the window either way."""
+        in half the window either way. coarseness: of the samples after the prefix (ranking)."""
         half = 0.5 * window_s
         start = stop.stop_time_s + half
-        moving = self._checker.sample(JointCommandTrajectory(_shift(retreat, half)), start, retreat[-1].t1 + half)
+        moving = self._checker.sample(JointCommandTrajectory(_shift(retreat, half)), start, retreat[-1].t1 + half,
+                                      coarseness=coarseness)
         end = max(until, moving.times[-1] + self._settings.hold_horizon_s)
-        parked = self._checker.hold(retreat[-1].q_hold, moving.times[-1], end)
+        parked = self._checker.hold(retreat[-1].q_hold, moving.times[-1], end, coarseness=coarseness)
         motion = self._concat(self._concat(self._concat(prefix_motion, self._checker.hold(
-            stop.stop_q, stop.stop_time_s, start)), moving), parked)
+            stop.stop_q, stop.stop_time_s, start, coarseness=coarseness)), moving), parked)
         margins = np.full(len(motion.times), self._settings.react_margin_m)
         first = len(motion.times) - len(moving.times) - len(parked.times)
         times = moving.times
@@ -879,18 +900,21 @@ class PredictiveCyclePlanner(LeafSystem):
         return SampledMotion(np.concatenate([a.times, b.times]), np.vstack([a.qs, b.qs]),
                              np.concatenate([a.arm_step_m, gap, b.arm_step_m]))  # not refinable
 
-    def _retreat(self, stop, prefix_motion, prediction, origin_q=None):
-        """Segments to the refuge that stays predicted-clear longest; whether it is safe; until when it is clear."""
+    def _retreat(self, stop, prefix_motion, prediction, origin_q=None, prefix_distances=None):
+        """Segments to the refuge that stays predicted-clear longest; whether it is safe; until when it is clear.
+        prefix_distances: the prefix's distances measured so far (first_conflict's cache, same prediction)."""
         settings = self._settings
         world = self._legs.planner.world
         horizon = stop.stop_time_s + np.arange(0.0, 2.0 + settings.hold_horizon_s, 0.1)
-        scored = []
         # Where the leg started comes first among equals: the arm was parked there safely.
-        for q in ([origin_q] if origin_q is not None else []) + self._refuges:
-            motion = self._checker.hold(q, horizon[0], horizon[-1])
-            scored.append((self._clear_until(motion, prediction), q))
+        poses = ([origin_q] if origin_q is not None else []) + self._refuges
+        scored = list(zip(self._checker.parked_clear_until(poses, horizon[0], horizon[-1], prediction,
+                                                           settings.react_margin_m,
+                                                           coarseness=settings.ranking_coarseness,
+                                                           refine=settings.ranking_coarseness <= 1),
+                          poses))
         scored.sort(key=lambda item: -item[0])  # stable: ties keep the origin first
-        prefix_until = self._clear_until(prefix_motion, prediction)
+        prefix_until = self._clear_until(prefix_motion, prediction, prefix_distances)
         best = None
         for _, q in scored[:4]:
             if not world.edge_free(stop.stop_q, q):

@@ -413,3 +413,28 @@ def test_a_conflict_predicted_tightly_is_foreseen_though_the_prediction_a_second
     assert conflict is not None
     assert dut._surprised(1.0, unknown, q, conflict)
 
+
+def test_refuges_are_scored_coarsely_and_a_retreat_called_safe_is_clear_at_full_resolution(setting):
+    # ranking_coarseness: refuges scored on holds twice as coarse, near misses not refined
+    # (fewer distance queries); whether the chosen retreat is safe is still its full check.
+    from rmini_drake.predictive.reactions import brake
+    _, problem = setting
+    description = problem.ik.kinematics.description
+    stop = brake(problem.start_q, np.zeros(6), 2.0, description.acceleration_limits)
+    # Closing on the start pose from +x at 0.2 m/s (there in under 1 s), its motion well known.
+    closing = ScenePrediction((ObstaclePrediction(0, True, 2.0, np.array([0.8, 0.25, 0.5]), np.array([-0.2, 0.0, 0.0]),
+                                                  0.003, 0.005, 0.4, 0.02, 0.01, 3.0),))
+    queries = {}
+    for coarseness in (1.0, 2.0):
+        dut = _dut(setting, ranking_coarseness=coarseness)
+        prefix = dut._checker.hold(stop.stop_q, 2.0, 2.0)
+        before = dut._checker.queries
+        segments, safe, _ = dut._retreat(stop, prefix, closing, problem.start_q)
+        queries[coarseness] = dut._checker.queries - before
+        assert safe, coarseness
+        full = SpaceTimeChecker(problem.world)  # a fresh checker: no cache, full resolution
+        motion = full.sample(JointCommandTrajectory(segments), stop.stop_time_s,
+                             segments[-1].t1 + dut._settings.hold_horizon_s)
+        assert full.first_conflict(motion, closing, dut._settings.react_margin_m) is None
+        assert np.max(np.abs(segments[-1].q_hold - problem.start_q)) > 0.1  # away from where it closes in
+    assert queries[2.0] < queries[1.0]
