@@ -89,3 +89,22 @@ def test_certification_ab_runs_the_three_variants_on_the_same_query():
     assert len(out) == 3 and all(f["solved"] == 2 for f in out.values())
     lazy, *certified = out.values()
     assert all(lazy["median_checks"] < f["median_checks"] for f in certified)
+
+
+def test_reaction_ab_replays_every_reaction_of_a_run_with_both_rankings():
+    # The close box (README) entering at 1 s, mid-crossing: the arm must react within the run.
+    from rmini_drake.benchmarks.reaction_ab import BASELINE
+    from rmini_drake.benchmarks.reaction_ab import run as replay_reactions
+    box = {"moving_obstacles[0].shape": "box", "moving_obstacles[0].size": [0.15, 0.15, 0.15],
+           "moving_obstacles[0].appear_time_s": 1.0, "moving_obstacles[0].harmonic.axis": [0.0, 1.0, 0.0],
+           "moving_obstacles[0].harmonic.center": [0.6, 0.0, 0.45], "moving_obstacles[0].harmonic.amplitude_m": 0.55,
+           "moving_obstacles[0].harmonic.frequency_hz": 0.2, "stop_on_first_collision": False}
+    from rmini_drake.planning import motion_planner
+    # OMPL takes one seed per process (motion_planner.seed_ompl): reuse whatever seeded it already.
+    out = replay_reactions(str(REPO / "scenarios" / "seed_dynamic_50.yaml"), box, duration=2.0,
+                           seed=motion_planner._seeded_with or 7)
+    assert out["reactions"] >= 1
+    full, coarse = out["variants"][BASELINE], next(v for k, v in out["variants"].items() if k != BASELINE)
+    assert full["same_choice_as_baseline"] == out["reactions"]
+    assert coarse["total_queries"] < full["total_queries"]  # (most of them take two queries either way)
+    assert 0 < coarse["total_s"] and 0 < full["total_s"]
