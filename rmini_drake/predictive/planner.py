@@ -52,6 +52,7 @@ from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
 FORESEEN_RADIUS_M = 0.25  # ... but a conflict predicted this tightly, when it comes, is foreseen all the same
+FORESEEN_LEAD_S = 0.1  # ... if it comes no sooner than this: one upon the arm already says nothing of the motion
 END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start or goal pose is near
 RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
@@ -879,9 +880,13 @@ class PredictiveCyclePlanner(LeafSystem):
         from the arm: its motion is not known well enough for any plan to be foreseen safe.
         Not when the conflict itself is predicted with a radius within FORESEEN_RADIUS_M: an
         obstacle whose acceleration is not learnt yet is wide a second ahead, yet it is known
-        to be heading into the arm in the next few tenths (holding still for it was hit)."""
+        to be heading into the arm in the next few tenths (holding still for it was hit). A
+        conflict less than FORESEEN_LEAD_S ahead is tight because it is now, not because the
+        motion is known: an obstacle appearing on the arm (ranking the options against its
+        first, wide prediction stopped a slow arm in the cylinder's stroke, where it was hit)."""
         centres, radii = prediction.at([t, t + self._settings.react_horizon_s, max(t, conflict.time_s)])
-        if not len(radii[0]) or radii[2][conflict.obstacle] <= FORESEEN_RADIUS_M:
+        if not len(radii[0]) or (radii[2][conflict.obstacle] <= FORESEEN_RADIUS_M
+                                 and conflict.time_s - t >= FORESEEN_LEAD_S):
             return False
         now = self._checker.distances(q, centres[0])
         return bool(np.any(np.isfinite(radii[1]) & (radii[1] > SURPRISE_RADIUS_M) & (now < radii[1])))

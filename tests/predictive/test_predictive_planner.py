@@ -393,20 +393,26 @@ def test_a_conflict_predicted_tightly_is_foreseen_though_the_prediction_a_second
     # An obstacle whose acceleration is not learnt yet (bound 2 m/s^2: half a metre wide a
     # second ahead) heading into the arm at rest at the start pose at 0.5 m/s: the conflict
     # comes within a few tenths, where the prediction is a few centimetres wide. That is
-    # foreseen (ranked like any other conflict), not a surprise to hold still for; an obstacle
-    # standing off whose velocity is unknown (one measurement) is a surprise.
-    from rmini_drake.predictive.planner import FORESEEN_RADIUS_M, SURPRISE_RADIUS_M
+    # foreseen (ranked like any other conflict), not a surprise to hold still for, unless it
+    # is upon the arm already; an obstacle standing off whose velocity is unknown (one
+    # measurement) is a surprise.
+    from rmini_drake.predictive.planner import FORESEEN_LEAD_S, FORESEEN_RADIUS_M, SURPRISE_RADIUS_M
     _, problem = setting
     dut = _dut(setting)
     q = problem.start_q
-    heading_in = ScenePrediction((ObstaclePrediction(0, True, 1.0, np.array([0.43, 0.45, 0.5]),
+    heading_in = ScenePrediction((ObstaclePrediction(0, True, 1.0, np.array([0.43, 0.55, 0.5]),
                                                      np.array([0.0, -0.5, 0.0]), 0.003, 0.01, 0.6, 2.0, 0.01, 3.0),))
     hold = dut._checker.hold(q, 1.0, 2.0)
     conflict = dut._checker.first_conflict(hold, heading_in, dut._settings.react_margin_m)
-    assert conflict is not None and conflict.time_s < 1.5
+    assert conflict is not None and 1.0 + FORESEEN_LEAD_S <= conflict.time_s < 1.5
     _, radii = heading_in.at([1.0 + dut._settings.react_horizon_s, conflict.time_s])
     assert radii[0][0] > SURPRISE_RADIUS_M and radii[1][0] <= FORESEEN_RADIUS_M
     assert not dut._surprised(1.0, heading_in, q, conflict)
+    # The same motion seen when it is already upon the arm: tight because it is now, a surprise.
+    upon = ScenePrediction((dataclasses.replace(heading_in.obstacles[0], position=np.array([0.43, 0.3, 0.5])),))
+    conflict = dut._checker.first_conflict(hold, upon, dut._settings.react_margin_m)
+    assert conflict is not None and conflict.time_s - 1.0 < FORESEEN_LEAD_S
+    assert dut._surprised(1.0, upon, q, conflict)
     unknown = ScenePrediction((ObstaclePrediction(0, True, 1.0, np.array([0.43, 0.7, 0.5]), np.zeros(3),
                                                   0.003, 2.0, 0.2, 0.2, 0.01, 3.0),))
     conflict = dut._checker.first_conflict(hold, unknown, dut._settings.react_margin_m)
