@@ -57,7 +57,7 @@ def test_bench_before_plans_each_query_also_as_before_lazy_certification(tmp_pat
     checks = {r["planner"]: int(r["collision_checks"]) for r in rows}
     assert checks["RRTConnect"] < checks["RRTConnect (before: every edge certified)"]
     summary = (out / "summary.md").read_text()
-    assert "Before / after, same run" in summary and "- RRTConnect: median" in summary
+    assert "Before / after, same run" in summary and "- RRTConnect: solved 2 -> 2 of 2, median" in summary
 
 
 def test_dense_recheck_counts_configurations_in_collision():

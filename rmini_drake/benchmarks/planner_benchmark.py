@@ -123,14 +123,18 @@ def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries
                              checker_configs_per_second=measure_checker_throughput(problem, seed=seed))
     bar = tqdm(total=len(planners) * queries * (2 if before else 1), desc="planning", unit="query",
                disable=not progress, leave=False)
-    before_world = _before_world(problem.world) if before and any(
-        n != TASK_SPACE_RRT for n in planners) else None
+    before_world = _before_world(problem.world) if before else None
     static = problem.world.static_obstacles
     dense_world = PlanningWorld(static, settings=dataclasses.replace(problem.world.settings, margin=1e-9))
     for name in planners:
         settings = scenario.planner_settings(name, time_limit_s)
         variants = [(name, MotionPlanner(problem.world, settings, problem.ik))]
-        if before_world is not None and name != TASK_SPACE_RRT:
+        if before_world is not None and name == TASK_SPACE_RRT:
+            # As it was: one tree (RRT, OMPL's goal bias), every edge certified, no restarts.
+            as_it_was = dict(trees="single", screen_coarseness=1.0, restart_first_s=float("inf"))
+            variants.append((name + BEFORE_SUFFIX, MotionPlanner(problem.world, settings, problem.ik,
+                                                                 task_space_options=as_it_was)))
+        elif before_world is not None:
             old = dataclasses.replace(settings, screen_coarseness=1.0, screened_attempts=0)
             variants.append((name + BEFORE_SUFFIX, MotionPlanner(before_world, old, problem.ik)))
         rows: dict[str, list[dict]] = {label: [] for label, _ in variants}
@@ -188,10 +192,12 @@ def format_summary(report: BenchmarkReport) -> str:
                for f in report.figures if f.planner.endswith(BEFORE_SUFFIX)]
     if befores:
         lines += ["", "Before / after, same run (each query planned by both, one after the other; "
-                      "'before' certifies every edge the planner looks at, one edge over all cores):", ""]
+                      "'before' certifies every edge the planner looks at, one edge over all cores; "
+                      f"{TASK_SPACE_RRT}'s is also one tree, as Algorithm 2 is written, without restarts):", ""]
         for old, new in befores:
             if new is not None and new.median_s and old.median_s:
-                lines.append(f"- {new.planner}: median {_ms(old.median_s)} -> {_ms(new.median_s)} ms "
+                lines.append(f"- {new.planner}: solved {old.solved} -> {new.solved} of {new.queries}, "
+                             f"median {_ms(old.median_s)} -> {_ms(new.median_s)} ms "
                              f"({old.median_s / new.median_s:.2f}x), p95 {_ms(old.p95_s)} -> {_ms(new.p95_s)} ms "
                              f"({old.p95_s / new.p95_s:.2f}x)")
     if report.peer is not None:

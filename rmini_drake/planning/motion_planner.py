@@ -57,7 +57,9 @@ def check_planner_name(name: str) -> str:
 class MotionPlanner:
     """A named planner bound to a planning world."""
 
-    def __init__(self, world: PlanningWorld, settings: PlannerSettings, ik: NewtonIk | None = None):
+    def __init__(self, world: PlanningWorld, settings: PlannerSettings, ik: NewtonIk | None = None, *,
+                 task_space_options: dict | None = None):
+        """task_space_options: keyword arguments of TaskSpaceRrt (its sampling; for comparisons)."""
         check_planner_name(settings.name)
         self.world = world
         self.settings = settings.validate()
@@ -65,7 +67,7 @@ class MotionPlanner:
         self.goals = GoalResolver(self.ik, world)
         self._goal_cache: dict[tuple, tuple] = {}
         if settings.name == TASK_SPACE_RRT:
-            self._task_space = TaskSpaceRrt(world, self.ik, settings)
+            self._task_space = TaskSpaceRrt(world, self.ik, settings, **(task_space_options or {}))
         else:
             self._joint_space = JointSpacePlanner(world, settings)
 
@@ -92,7 +94,10 @@ class MotionPlanner:
         if self.settings.name == TASK_SPACE_RRT:
             pose = as_rigid_transform(goal, "goal") if is_pose_goal(goal) else \
                 self.ik.kinematics.tool_pose(np.asarray(goal, dtype=float))
-            return self._task_space.plan(start_q, pose, obstacle_positions)
+            resolution, _ = self.resolve_goal(goal, start_q, obstacle_positions)
+            if resolution.q is None:
+                return PlanResult(solved=False, reason=resolution.reason, planner=self.settings.name)
+            return self._task_space.plan(start_q, pose, obstacle_positions, goal_q=resolution.q)
         resolution, _ = self.resolve_goal(goal, start_q, obstacle_positions)
         if resolution.q is None:
             return PlanResult(solved=False, reason=resolution.reason, planner=self.settings.name)

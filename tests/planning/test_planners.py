@@ -85,13 +85,15 @@ def test_non_positive_time_limit_is_rejected(wall_world, ik):
         MotionPlanner(wall_world, PlannerSettings(time_limit_s=0.0), ik)
 
 
-def test_task_space_rrt_maps_a_pose_path_to_joints(ik):
+@pytest.mark.parametrize("trees", ["connect", "single"])
+def test_task_space_rrt_maps_a_pose_path_to_joints(ik, trees):
+    # Two trees (the default) and the paper's one tree (Algorithm 2 as written).
     world = PlanningWorld(settings=CollisionSettings(margin=0.02))
     start = np.array([0.3, 1.9, 2.9, 0.2, 3.5, 0.1])
     goal_q = np.array([0.1, 1.8, 2.8, 0.3, 3.3, 0.0])
     goal_pose = ik.kinematics.tool_pose(goal_q)
-    result = MotionPlanner(world, PlannerSettings(name=TASK_SPACE_RRT, time_limit_s=10.0), ik).plan(
-        start, goal_pose)
+    result = MotionPlanner(world, PlannerSettings(name=TASK_SPACE_RRT, time_limit_s=10.0), ik,
+                           task_space_options=dict(trees=trees)).plan(start, goal_pose)
     assert result.solved, result.reason
     assert np.allclose(result.path[0], start)
     reached = ik.kinematics.tool_pose(result.path[-1])
@@ -100,12 +102,41 @@ def test_task_space_rrt_maps_a_pose_path_to_joints(ik):
         assert np.max(np.abs(b - a)) <= 1.0 and world.edge_free(a, b)
 
 
-def test_task_space_rrt_reports_a_goal_it_cannot_reach_in_time(ik):
+def test_task_space_rrt_reports_a_goal_pose_out_of_reach_before_searching(ik):
+    # Its goal tree is rooted at the goal pose's joints: a pose no IK reaches is said at once.
     world = PlanningWorld(settings=CollisionSettings(margin=0.02))
     start = np.array([0.3, 1.9, 2.9, 0.2, 3.5, 0.1])
     far = RigidTransform([1.6, 0.0, 0.4])
     result = MotionPlanner(world, PlannerSettings(name=TASK_SPACE_RRT, time_limit_s=0.2), ik).plan(start, far)
-    assert not result.solved and result.reason == R.TIMEOUT
+    assert not result.solved and result.reason == R.GOAL_UNREACHABLE
+
+
+def test_task_space_rrt_crosses_the_wall_with_a_certified_joint_path(wall_world, seed_query, ik):
+    # Two trees (the default): every step within max_joint_step (no IK branch jumps), every
+    # edge certified, the goal pose reached. (The paper's one tree solves 12 of 50 such
+    # queries in 10 s: README.)
+    start, goal = seed_query
+    planner = MotionPlanner(wall_world, PlannerSettings(name=TASK_SPACE_RRT, time_limit_s=20.0), ik)
+    result = planner.plan(start, EQ41_GOAL_POSE)
+    _assert_valid_path(wall_world, result, start, goal)
+    assert np.max(np.abs(np.diff(result.path, axis=0))) <= 1.0
+
+
+def test_task_space_rrt_keeps_joints_only_for_poses_a_motion_reached(wall_world, seed_query, ik):
+    # A pose tried from one parent and refused is solved again from the next one's joints.
+    from rmini_drake.planning.task_space_rrt import TaskSpaceRrt
+    start, goal = seed_query
+    dut = TaskSpaceRrt(wall_world, ik, PlannerSettings(name=TASK_SPACE_RRT))
+    state = dut.space.allocState()
+    dut._poses.set_state(state, ik.kinematics.tool_pose(goal))
+    assert dut.tree_joints(state) is None
+    near_goal = dut.joints_for(state, goal + 0.05)
+    assert near_goal is not None and np.allclose(near_goal, goal, atol=1e-3)
+    assert dut.tree_joints(state) is None  # solving is not accepting
+    dut.accept(state, near_goal)
+    assert np.array_equal(dut.joints_for(state, start), near_goal)
+    with pytest.raises(ValueError, match="trees"):
+        TaskSpaceRrt(wall_world, ik, PlannerSettings(name=TASK_SPACE_RRT), trees="both")
 
 
 def test_moving_obstacle_snapshot_is_planned_around(ik):
