@@ -106,5 +106,7 @@ def test_reaction_ab_replays_every_reaction_of_a_run_with_both_rankings():
     assert out["reactions"] >= 1
     full, coarse = out["variants"][BASELINE], next(v for k, v in out["variants"].items() if k != BASELINE)
     assert full["same_choice_as_baseline"] == out["reactions"]
-    assert coarse["total_queries"] < full["total_queries"]  # (most of them take two queries either way)
-    assert 0 < coarse["total_s"] and 0 < full["total_s"]
+    # Never dearer; how much cheaper depends on how many reactions reach the ranking, which a
+    # 2 s run with measured latency does not fix (the planner's own test constructs one).
+    assert coarse["total_queries"] <= full["total_queries"]
+    assert 0 < coarse["total_s"] and 0 < full["total_s"] and len(out["variants"]) == 3
