@@ -74,10 +74,6 @@ RESTART_FIRST_S = 0.1
 class _PoseValidity(ob.StateValidityChecker):
     """Every pose in the workspace box (see isValid)."""
 
-    def __init__(self, si, planner: TaskSpaceRrt):
-        super().__init__(si)
-        self._planner = weakref.proxy(planner)  # no cycle through OMPL's C++ references
-
     def isValid(self, state) -> bool:
         # A pose's joints depend on the tree node it is reached from: the motion validator
         # decides (the start and goal joints are checked before planning).
@@ -94,21 +90,21 @@ class _PoseMotionValidator(ob.MotionValidator):
         # s1 -> s2 from its tree; RRTConnect's goal tree checks new -> tree node.)
         p = self._planner
         k1, k2 = p.tree_joints(s1), p.tree_joints(s2)
-        if k1 is None and k2 is None:
-            k1 = p.joints_for(s1, p.start_q)
-            if k1 is None:
-                return False
-        q1 = k1 if k1 is not None else p.joints_for(s1, k2)
-        q2 = k2 if k2 is not None else p.joints_for(s2, q1)
-        if q1 is None or q2 is None or np.max(np.abs(q2 - q1)) > p.max_joint_step:
+        q1 = k1 if k1 is not None else p.solve(s1, p.start_q if k2 is None else k2)
+        if q1 is None:
+            return False
+        q2 = k2 if k2 is not None else p.solve(s2, q1)
+        if q2 is None or np.max(np.abs(q2 - q1)) > p.max_joint_step:
             return False
         if p.coarseness > 1.0:
             free = p.world.edge_screen(q1, q2, p.obstacle_positions, p.obstacle_positions, p.coarseness)
         else:
             free = p.world.edge_free(q1, q2, p.obstacle_positions, p.obstacle_positions)
         if free:
-            p.accept(s1, q1)
-            p.accept(s2, q2)
+            if k1 is None:
+                p.accept(s1, q1)
+            if k2 is None:
+                p.accept(s2, q2)
         return free
 
 
@@ -164,29 +160,27 @@ class TaskSpaceRrt:
         self.obstacle_positions = None
         self.coarseness = 1.0  # of the edge checks OMPL sees in the current attempt
 
-    def joints_for(self, state, seed_q) -> np.ndarray | None:
-        """The joints of a pose in a tree, else Newton IK from seed_q (None if no free,
-        in-limit solution). Only poses reached by an accepted motion keep their joints: what
-        IK finds for a pose from one parent (another branch, or nothing) must not decide for
-        the next parent that tries it."""
-        q = self.tree_joints(state)
-        if q is not None:
-            return q
+    def solve(self, state, seed_q) -> np.ndarray | None:
+        """Newton IK of a pose from seed_q (None if no free, in-limit solution). Not kept: only
+        poses reached by an accepted motion keep their joints (`accept`), since what IK finds
+        for a pose from one parent (another branch, or nothing) must not decide for the next
+        parent that tries it."""
         result = self.ik.solve(self._poses.pose_of(state), seed_q, tolerance=EDGE_IK_TOLERANCE)
         return result.q if result.converged and self.world.config_free(result.q, self.obstacle_positions) else None
 
     def tree_joints(self, state) -> np.ndarray | None:
+        """The joints a pose in a tree was reached with (None: not in a tree)."""
         return self._cache.get(self._poses.key(state))
 
     def accept(self, state, q) -> None:
         """The joints a pose was reached with (a motion to it was accepted)."""
-        self._cache.setdefault(self._poses.key(state), np.asarray(q, dtype=float).copy())
+        self._cache[self._poses.key(state)] = np.asarray(q, dtype=float).copy()
 
     def _plan_once(self, start_pose: RigidTransform, goal_pose: RigidTransform, deadline: float):
         """One RRT run over poses: the joint path (simplified if set), or None on timeout."""
         self._cache = {}
         si = ob.SpaceInformation(self.space)
-        validity, motion = _PoseValidity(si, self), _PoseMotionValidator(si, self)
+        validity, motion = _PoseValidity(si), _PoseMotionValidator(si, self)
         si.setStateValidityChecker(validity)
         si.setMotionValidator(motion)
         si.setup()

@@ -130,11 +130,11 @@ def test_task_space_rrt_keeps_joints_only_for_poses_a_motion_reached(wall_world,
     state = dut.space.allocState()
     dut._poses.set_state(state, ik.kinematics.tool_pose(goal))
     assert dut.tree_joints(state) is None
-    near_goal = dut.joints_for(state, goal + 0.05)
+    near_goal = dut.solve(state, goal + 0.05)
     assert near_goal is not None and np.allclose(near_goal, goal, atol=1e-3)
     assert dut.tree_joints(state) is None  # solving is not accepting
     dut.accept(state, near_goal)
-    assert np.array_equal(dut.joints_for(state, start), near_goal)
+    assert np.array_equal(dut.tree_joints(state), near_goal)
     with pytest.raises(ValueError, match="trees"):
         TaskSpaceRrt(wall_world, ik, PlannerSettings(name=TASK_SPACE_RRT), trees="both")
 
