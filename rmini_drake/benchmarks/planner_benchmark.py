@@ -123,18 +123,20 @@ def run_planner_benchmark(scenario: LoadedScenario, planners: list[str], queries
                              checker_configs_per_second=measure_checker_throughput(problem, seed=seed))
     bar = tqdm(total=len(planners) * queries * (2 if before else 1), desc="planning", unit="query",
                disable=not progress, leave=False)
-    before_world = _before_world(problem.world) if before else None
+    # (TaskSpaceRRT's 'before' plans in the world as it is: this one is for the others.)
+    before_world = _before_world(problem.world) if before and any(
+        n != TASK_SPACE_RRT for n in planners) else None
     static = problem.world.static_obstacles
     dense_world = PlanningWorld(static, settings=dataclasses.replace(problem.world.settings, margin=1e-9))
     for name in planners:
         settings = scenario.planner_settings(name, time_limit_s)
         variants = [(name, MotionPlanner(problem.world, settings, problem.ik))]
-        if before_world is not None and name == TASK_SPACE_RRT:
+        if before and name == TASK_SPACE_RRT:
             # As it was: one tree (RRT, OMPL's goal bias), every edge certified, no restarts.
             as_it_was = dict(trees="single", screen_coarseness=1.0, restart_first_s=float("inf"))
             variants.append((name + BEFORE_SUFFIX, MotionPlanner(problem.world, settings, problem.ik,
                                                                  task_space_options=as_it_was)))
-        elif before_world is not None:
+        elif before:
             old = dataclasses.replace(settings, screen_coarseness=1.0, screened_attempts=0)
             variants.append((name + BEFORE_SUFFIX, MotionPlanner(before_world, old, problem.ik)))
         rows: dict[str, list[dict]] = {label: [] for label, _ in variants}

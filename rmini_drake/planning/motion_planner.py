@@ -91,14 +91,11 @@ class MotionPlanner:
 
     def plan(self, start_q, goal, obstacle_positions=None) -> PlanResult:
         start_q = np.asarray(start_q, dtype=float)
-        if self.settings.name == TASK_SPACE_RRT:
-            pose = as_rigid_transform(goal, "goal") if is_pose_goal(goal) else \
-                self.ik.kinematics.tool_pose(np.asarray(goal, dtype=float))
-            resolution, _ = self.resolve_goal(goal, start_q, obstacle_positions)
-            if resolution.q is None:
-                return PlanResult(solved=False, reason=resolution.reason, planner=self.settings.name)
-            return self._task_space.plan(start_q, pose, obstacle_positions, goal_q=resolution.q)
         resolution, _ = self.resolve_goal(goal, start_q, obstacle_positions)
         if resolution.q is None:
             return PlanResult(solved=False, reason=resolution.reason, planner=self.settings.name)
+        if self.settings.name == TASK_SPACE_RRT:  # its goal tree is rooted at the resolved joints
+            pose = as_rigid_transform(goal, "goal") if is_pose_goal(goal) else \
+                self.ik.kinematics.tool_pose(np.asarray(goal, dtype=float))
+            return self._task_space.plan(start_q, pose, obstacle_positions, goal_q=resolution.q)
         return self._joint_space.plan(start_q, resolution.q, obstacle_positions)
