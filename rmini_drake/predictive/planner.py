@@ -707,11 +707,17 @@ class PredictiveCyclePlanner(LeafSystem):
             heading_back = np.allclose(old.final_position, s.origin_q)  # on the way there, or there already
             # Whatever it is doing (a leg, a retreat) ends at rest sooner than going back would.
             finishing = old.end_time <= retreat[-1].t1
-            if finishing or heading_back:
+            # ... unless the obstacle's best-guess path runs into it there: the arm may have come
+            # to rest (a stop, a late stop) in the obstacle's way, and staying is then a contact
+            # on the best guess (a stopped arm waited under a falling sphere): the options are
+            # ranked below like any other conflict's.
+            staying_hit = (finishing or heading_back) and self._checker.nominal_contact(
+                self._checker.sample(old, t, t + settings.react_horizon_s), prediction)
+            if (finishing or heading_back) and not staying_hit:
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
                 return None
-            kind = "unsafe_retreat"
+            kind = None if staying_hit else "unsafe_retreat"
         surprise_retreat = kind == "unsafe_retreat"
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q,
@@ -752,7 +758,11 @@ class PredictiveCyclePlanner(LeafSystem):
                 bucket = settings.fallback_bucket_s
 
                 def rank(motion, preference, margins=settings.react_margin_m, after_prefix=True):
-                    # Less intrusion into the predicted occupancy within urgent_s (depth x time,
+                    # No contact within the reaction horizon with the obstacles following their
+                    # predicted centres (the best guess, no uncertainty) first: against a wide
+                    # prediction staying and moving intrude alike, while the best guess tells a
+                    # motion out of the obstacle's way from staying in it. Then less intrusion
+                    # into the predicted occupancy within urgent_s (depth x time,
                     # summed over every obstacle, in 1 mm s steps) first: there the prediction is
                     # nearly certain, and far-future uncertainty must not outweigh it (a leg kept
                     # for least total intrusion drove into a conflict 0.3 s away). Then the
@@ -763,10 +773,12 @@ class PredictiveCyclePlanner(LeafSystem):
                                                             until_s=t + settings.urgent_s) / 1e-3)
                     intrusion = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances) / 1e-3)
                     until = self._clear_until(motion, prediction, distances, margins)
+                    clear = not self._checker.nominal_contact(motion, prediction, t + settings.react_horizon_s,
+                                                              cache=distances)
                     if after_prefix:
                         prefix_distances.update((k, distances[k]) for k in range(len(prefix_motion.times))
                                                 if k in distances)
-                    return (-near, -intrusion, np.floor(min(until, 1e6) / bucket), preference)
+                    return (clear, -near, -intrusion, np.floor(min(until, 1e6) / bucket), preference)
                 keep_rank = rank(keep_motion, 1, after_prefix=False)
                 stop_rank = rank(stop_motion, 2)
                 retreat_rank = min(rank(retreat_motion, 3 if to_origin else 0),
@@ -775,8 +787,8 @@ class PredictiveCyclePlanner(LeafSystem):
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
                     self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "
-                                                f"intrudes least ({-keep_rank[0]:.0f} mm s within urgent_s, "
-                                                f"{-keep_rank[1]:.0f} in all)"))
+                                                f"intrudes least ({-keep_rank[1]:.0f} mm s within urgent_s, "
+                                                f"{-keep_rank[2]:.0f} in all)"))
                     return None
                 if stop_rank >= retreat_rank:
                     kind = "unsafe_stop"

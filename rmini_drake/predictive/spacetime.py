@@ -286,6 +286,35 @@ class SpaceTimeChecker:
             total += float(np.sum(np.maximum(0.0, np.where(seen[k], needed[k] - d, 0.0)))) * dt[k]
         return total
 
+    def nominal_contact(self, motion: SampledMotion, prediction: ScenePrediction, until_s: float = np.inf,
+                        cache: dict | None = None) -> bool:
+        """Whether the motion touches an obstacle that follows its predicted centres exactly (no
+        uncertainty radius, no margin) at a sample up to until_s: the best guess of what will
+        happen, for ranking options none of which is predicted safe. cache: as `intrusion`'s."""
+        centres, _ = prediction.at_arrays(motion.times)
+        if centres.shape[1] == 0:
+            return False
+        seen = ~np.isnan(centres[:, :, 0])
+        untouched = np.zeros(centres.shape[1])
+        reference = None
+        for k in range(len(motion.times)):
+            if motion.times[k] > until_s:
+                break
+            if not seen[k].any():
+                continue
+            if cache is not None and k in cache:
+                d = cache[k][1]
+            elif self._certified(reference, motion.qs[k], centres[k], untouched):
+                continue  # farther from every centre than the arm has moved since the last query
+            else:
+                d = self._query(motion.qs[k], centres[k])
+                if cache is not None:
+                    cache[k] = (centres[k], d)
+            reference = (motion.qs[k], centres[k], d)
+            if np.any(seen[k] & (d < 0.0)):
+                return True
+        return False
+
     def min_slack(self, motion: SampledMotion, prediction: ScenePrediction) -> float:
         """The smallest clearance minus requirement over the motion (no early exit)."""
         centres, needed = self.requirements(motion, prediction, 0.0)

@@ -444,3 +444,29 @@ def test_refuges_are_scored_coarsely_and_a_retreat_called_safe_is_clear_at_full_
         assert full.first_conflict(motion, closing, dut._settings.react_margin_m) is None
         assert np.max(np.abs(segments[-1].q_hold - problem.start_q)) > 0.1  # away from where it closes in
     assert queries[2.0] < queries[1.0]
+
+
+def test_a_surprise_heading_for_an_arm_at_rest_is_ranked_and_one_passing_by_is_waited_out(setting):
+    # An obstacle whose motion is not known well (a second ahead it may be anywhere within
+    # 2 m) dropping onto the arm at rest at the start pose: a surprise. "Stay the course until
+    # the motion is known" left an arm that had stopped in a falling sphere's way under it
+    # until it was hit. Its best guess (the predicted centres) reaches the arm within the
+    # reaction horizon, so the options are ranked now (a reaction is recorded). The same
+    # obstacle passing beside the arm (its best guess misses) is waited out, as before: a
+    # surprise's ranking means little.
+    from rmini_drake.predictive.planner import SURPRISE_RADIUS_M
+    _, problem = setting
+    q = problem.start_q
+    for velocity, heading_in in (([0.0, 0.0, -1.0], True), ([0.0, 1.0, 0.0], False)):
+        dut = _dut(setting)
+        checker, settings = dut._checker, dut._settings
+        moving = ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([0.43, 0.25, 1.7]), np.array(velocity),
+                                                     0.003, 0.2, 3.0, 3.0, 0.01, 3.0),))
+        conflict = checker.first_conflict(checker.hold(q, 0.0, 1.0), moving, settings.react_margin_m)
+        assert conflict is not None
+        _, radii = moving.at([settings.react_horizon_s])
+        assert radii[0][0] > SURPRISE_RADIUS_M and dut._surprised(0.0, moving, q, conflict)
+        assert checker.nominal_contact(checker.hold(q, 0.0, settings.react_horizon_s), moving) == heading_in
+        _run(dut, moving, 0.01)
+        ranked = [kind for _, kind, _ in dut.metrics.events]
+        assert (ranked[:1] in (["unsafe_retreat"], ["unsafe_stop"], ["keep"], ["retreat"])) == heading_in, ranked

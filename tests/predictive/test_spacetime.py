@@ -1,5 +1,7 @@
 """SpaceTimeChecker: timed arm motions against predicted obstacle occupancy (Drake distance queries)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -343,3 +345,15 @@ def test_coarser_samples_are_fewer_and_a_motion_they_pass_is_clear_at_every_fine
     dense = dut.sample(trajectory, 0.0, trajectory.end_time, coarseness=0.25)
     _, bare = dut.requirements(dense, beside, MARGIN_M, allowance=False)
     assert all(dut.distances(q, [np.array([0.42, 0.42, 0.5])])[0] >= need[0] for q, need in zip(dense.qs, bare))
+
+
+def test_nominal_contact_follows_the_predicted_centres_without_their_radius_or_the_margin(dut):
+    # APPROACHING reaches the arm holding HOME after about 2 s; with a 0.3 m radius it conflicts 1 s sooner.
+    wide = ScenePrediction((dataclasses.replace(APPROACHING.obstacles[0], base_radius_m=0.3),))
+    hold = dut.hold(HOME, 0.0, 3.0)
+    assert dut.first_conflict(hold, wide, MARGIN_M).time_s < 1.2
+    assert not dut.nominal_contact(hold, wide, until_s=1.2)  # its centre is far from the arm until then
+    assert dut.nominal_contact(hold, wide)  # it gets there
+    assert dut.nominal_contact(hold, APPROACHING) == dut.nominal_contact(hold, wide)  # the radius does not count
+    assert not dut.nominal_contact(hold, FAR_SLOW)
+    assert not dut.nominal_contact(hold, ScenePrediction.nothing_seen(1))
