@@ -711,13 +711,13 @@ class PredictiveCyclePlanner(LeafSystem):
             # to rest (a stop, a late stop) in the obstacle's way, and staying is then a contact
             # on the best guess (a stopped arm waited under a falling sphere): the options are
             # ranked below like any other conflict's.
-            staying_hit = (finishing or heading_back) and self._checker.nominal_contact(
-                self._checker.sample(old, t, t + settings.react_horizon_s), prediction)
-            if (finishing or heading_back) and not staying_hit:
+            staying = finishing or heading_back
+            if staying and not self._checker.nominal_contact(
+                    self._checker.sample(old, t, t + settings.react_horizon_s), prediction):
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
                 return None
-            kind = None if staying_hit else "unsafe_retreat"
+            kind = None if staying else "unsafe_retreat"
         surprise_retreat = kind == "unsafe_retreat"
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q,

@@ -268,23 +268,31 @@ class SpaceTimeChecker:
         seen = ~np.isnan(centres[:, :, 0])
         dt = np.diff(motion.times, append=motion.times[-1])
         total = 0.0
+        for k, d in self._measured(motion, centres, needed, seen, until_s, cache, wanted=dt > 0):
+            total += float(np.sum(np.maximum(0.0, np.where(seen[k], needed[k] - d, 0.0)))) * dt[k]
+        return total
+
+    def _measured(self, motion: SampledMotion, centres, needed, seen, until_s: float, cache: dict | None,
+                  wanted=None):
+        """(k, distances) for each sample up to until_s with an obstacle seen (and wanted[k])
+        that no sample measured before it proves to keep `needed` (samples so proved have
+        nothing to add); cached distances (key: sample index) are reused, new ones cached."""
         reference = None
         for k in range(len(motion.times)):
             if motion.times[k] > until_s:
                 break
-            if not seen[k].any() or dt[k] <= 0:
+            if not seen[k].any() or (wanted is not None and not wanted[k]):
                 continue
             if cache is not None and k in cache:
                 d = cache[k][1]
             elif self._certified(reference, motion.qs[k], centres[k], needed[k]):
-                continue  # clear of what it needs: no intrusion
+                continue
             else:
                 d = self._query(motion.qs[k], centres[k])
                 if cache is not None:
                     cache[k] = (centres[k], d)
             reference = (motion.qs[k], centres[k], d)
-            total += float(np.sum(np.maximum(0.0, np.where(seen[k], needed[k] - d, 0.0)))) * dt[k]
-        return total
+            yield k, d
 
     def nominal_contact(self, motion: SampledMotion, prediction: ScenePrediction, until_s: float = np.inf,
                         cache: dict | None = None) -> bool:
@@ -295,25 +303,9 @@ class SpaceTimeChecker:
         if centres.shape[1] == 0:
             return False
         seen = ~np.isnan(centres[:, :, 0])
-        untouched = np.zeros(centres.shape[1])
-        reference = None
-        for k in range(len(motion.times)):
-            if motion.times[k] > until_s:
-                break
-            if not seen[k].any():
-                continue
-            if cache is not None and k in cache:
-                d = cache[k][1]
-            elif self._certified(reference, motion.qs[k], centres[k], untouched):
-                continue  # farther from every centre than the arm has moved since the last query
-            else:
-                d = self._query(motion.qs[k], centres[k])
-                if cache is not None:
-                    cache[k] = (centres[k], d)
-            reference = (motion.qs[k], centres[k], d)
-            if np.any(seen[k] & (d < 0.0)):
-                return True
-        return False
+        untouched = np.zeros(centres.shape[:2])  # what each sample must keep: not touching
+        return any(np.any(seen[k] & (d < 0.0))
+                   for k, d in self._measured(motion, centres, untouched, seen, until_s, cache))
 
     def min_slack(self, motion: SampledMotion, prediction: ScenePrediction) -> float:
         """The smallest clearance minus requirement over the motion (no early exit)."""
