@@ -40,7 +40,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from rmini_drake.predictive.measurements import MeasurementSet
-from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction, cubic_on_grid
+from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction, Trend, cubic_on_grid
 
 HISTORY_S = 40.0
 GRID_S = 0.05
@@ -76,6 +76,13 @@ BOUND_WINDOW_S = 10.0  # the learnt speed and acceleration bounds forget what is
 SMOOTH_NIS_WEIGHT = 1.0 / 6.0
 SMOOTH_NIS_LIMIT = 2.5
 SMOOTH_SETTLE_SAMPLES = 10
+# The trend (the best guess's parabola): fitted to the measurements of the last TREND_WINDOW_S,
+# given at least TREND_MIN_SAMPLES spanning TREND_MIN_SPAN_S, and used only when its acceleration
+# is TREND_SIGNIFICANCE standard errors from zero (5 mm noise, 24 samples over 0.8 s: ~0.1 m/s^2).
+TREND_WINDOW_S = 0.8
+TREND_MIN_SAMPLES = 8
+TREND_MIN_SPAN_S = 0.4
+TREND_SIGNIFICANCE = 3.0
 
 
 @dataclass(frozen=True)
@@ -163,6 +170,28 @@ def _motion_sample(times, positions) -> tuple[float, float, float]:
 def _recent_max(times, values, t) -> float:
     recent = values[(times > t - BOUND_WINDOW_S) & np.isfinite(values)]
     return float(np.max(recent)) if len(recent) else 0.0
+
+
+def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_m: float,
+              accel_bound_mps2: float) -> Trend | None:
+    """Least-squares position, velocity and acceleration at t_now from the measurements of the
+    last TREND_WINDOW_S, the acceleration capped at the obstacle's learnt bound. None when there
+    are too few, or when the acceleration is not significant against the sensor noise: the
+    filter's constant-velocity line is the better guess then (its velocity averages more)."""
+    recent = times > t_now - TREND_WINDOW_S
+    tau = times[recent] - t_now
+    if len(tau) < TREND_MIN_SAMPLES or tau[-1] - tau[0] < TREND_MIN_SPAN_S:
+        return None
+    A = np.stack([np.ones_like(tau), tau, 0.5 * tau ** 2], axis=1)
+    coefficients = np.linalg.lstsq(A, positions[recent], rcond=None)[0]
+    position, velocity, acceleration = coefficients
+    accel_std = max(noise_std_m, 1e-3) * np.sqrt(np.linalg.inv(A.T @ A)[2, 2])
+    norm = float(np.linalg.norm(acceleration))
+    if norm < TREND_SIGNIFICANCE * accel_std * np.sqrt(3.0):
+        return None
+    if norm > accel_bound_mps2:
+        acceleration = acceleration * (accel_bound_mps2 / norm)
+    return Trend(position, velocity, acceleration)
 
 
 def _kalman_predict(x, P, dt, q):
@@ -378,15 +407,17 @@ class TrackEstimator:
         # The filter's own speed counts from the first samples on (the windowed one needs 0.25 s).
         speed_bound = 1.25 * max(track.fastest_mps, float(np.linalg.norm(x[3:])), spec.min_speed_bound_mps / 1.25)
         velocity_std = float(np.sqrt(np.max(np.diag(P)[3:])))
+        accel_bound = max(spec.min_accel_bound_mps2, 1.5 * track.hardest_mps2, speed_bound ** 2 / TURN_LENGTH_M)
         return ObstaclePrediction(
             obstacle=index, present=True, made_at_s=track.t, position=x[:3].copy(),
             velocity=x[3:].copy(), position_std_m=position_std, velocity_std_mps=velocity_std,
             speed_bound_mps=speed_bound,
-            accel_bound_mps2=max(spec.min_accel_bound_mps2, 1.5 * track.hardest_mps2, speed_bound ** 2 / TURN_LENGTH_M),
+            accel_bound_mps2=accel_bound,
             jump_bound_mps=1.25 * track.largest_jump_mps,
             base_radius_m=spec.confidence * position_std, confidence=spec.confidence,
             max_speed_mps=spec.max_speed_mps, region=self._region(track),
-            periodic=track.periodic)
+            periodic=track.periodic,
+            trend=fit_trend(track.history_t, track.history_z, track.t, spec.noise_std_m, accel_bound))
 
 
 @dataclass(frozen=True)

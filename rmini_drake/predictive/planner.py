@@ -75,6 +75,18 @@ class PredictiveSettings:
     way_out_budget_s: float = 0.15  # wall time one leg-start search may spend checking ways out
     react_horizon_s: float = 1.0  # predicted conflicts closer than this in time are reacted to now
     fallback_bucket_s: float = 0.25  # when nothing is safe, clear-until times this close count as equal
+    # When nothing is safe, options are ranked first by the best guess (the obstacles following
+    # their nominal centres, no radius) over this horizon: no contact first, by clearance in
+    # steps of nominal_step_m up to nominal_ceiling_m (beyond it, equal); then by how late the
+    # contact comes (fallback_bucket_s steps). A reaction under way is replaced only by an
+    # option that avoids a contact it makes, or keeps switch_gain_m more clearance, or meets
+    # its contact switch_delay_s later, or intrudes switch_near_mm_s less within urgent_s.
+    nominal_horizon_s: float = 2.0
+    nominal_step_m: float = 0.01
+    nominal_ceiling_m: float = 0.1
+    switch_gain_m: float = 0.03
+    switch_delay_s: float = 0.5
+    switch_near_mm_s: float = 20.0
     keep_cooldown_s: float = 0.1  # after "keep the current command", re-rank no sooner than this
     search_budget_s: float = 0.05  # wall time the start-delay search of one candidate path may take
     urgent_s: float = 0.4  # a conflict closer than this skips replanning: brake, stop or retreat at once
@@ -711,13 +723,19 @@ class PredictiveCyclePlanner(LeafSystem):
             # to rest (a stop, a late stop) in the obstacle's way, and staying is then a contact
             # on the best guess (a stopped arm waited under a falling sphere): the options are
             # ranked below like any other conflict's.
+            # Nor does it go back where the best guess has the obstacle go (a sphere swinging
+            # back down onto the pose the arm had left): the options are ranked then too.
             staying = finishing or heading_back
+            guess_until = t + settings.nominal_horizon_s
             if staying and not self._checker.nominal_contact(
-                    self._checker.sample(old, t, t + settings.react_horizon_s), prediction):
+                    self._checker.sample(old, t, guess_until), prediction):
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
                 return None
-            kind = None if staying else "unsafe_retreat"
+            going_back = JointCommandTrajectory(prefix + retreat)
+            kind = None if staying or self._checker.nominal_contact(
+                self._checker.sample(going_back, t, max(going_back.end_time, guess_until)), prediction,
+                guess_until) else "unsafe_retreat"
         surprise_retreat = kind == "unsafe_retreat"
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q,
@@ -732,6 +750,10 @@ class PredictiveCyclePlanner(LeafSystem):
             if safe and self._clear_until(window_motion, prediction, margin_m=window_margins) < np.inf:
                 safe = False
             kind = "retreat" if safe else "unsafe_retreat"
+            if not safe and self._parked_out_of_the_guess(t, at_rest, stop.stop_q, prediction):
+                self._quiet_until = t + settings.keep_cooldown_s
+                self.metrics.replan_walls.append(time.perf_counter() - began)
+                return None
             if not safe:
                 # Nothing is predicted safe. Rank keeping the current command, stopping and the
                 # best retreat (the leg's origin first: the arm was parked there) by how deep and
@@ -758,10 +780,11 @@ class PredictiveCyclePlanner(LeafSystem):
                 bucket = settings.fallback_bucket_s
 
                 def rank(motion, preference, margins=settings.react_margin_m, after_prefix=True):
-                    # No contact within the reaction horizon with the obstacles following their
-                    # predicted centres (the best guess, no uncertainty) first: against a wide
-                    # prediction staying and moving intrude alike, while the best guess tells a
-                    # motion out of the obstacle's way from staying in it. Then less intrusion
+                    # The larger clearance over nominal_horizon_s from the obstacles following
+                    # their best-guess centres (no uncertainty; in steps, any contact the lowest)
+                    # first: against a wide prediction staying and moving intrude alike, while the
+                    # best guess tells a motion out of the obstacle's way from staying in it (and
+                    # over one second it missed a sphere arriving 1.2 s later). Then less intrusion
                     # into the predicted occupancy within urgent_s (depth x time,
                     # summed over every obstacle, in 1 mm s steps) first: there the prediction is
                     # nearly certain, and far-future uncertainty must not outweigh it (a leg kept
@@ -773,8 +796,14 @@ class PredictiveCyclePlanner(LeafSystem):
                                                             until_s=t + settings.urgent_s) / 1e-3)
                     intrusion = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances) / 1e-3)
                     until = self._clear_until(motion, prediction, distances, margins)
-                    clear = not self._checker.nominal_contact(motion, prediction, t + settings.react_horizon_s,
-                                                              cache=distances)
+                    guess_until = t + settings.nominal_horizon_s
+                    contact_at = self._checker.first_nominal_contact(motion, prediction, guess_until, cache=distances)
+                    if contact_at == np.inf:
+                        guess = self._checker.nominal_clearance(motion, prediction, guess_until, cache=distances,
+                                                                ceiling_m=settings.nominal_ceiling_m)
+                        clear = (1, np.floor(guess / settings.nominal_step_m))
+                    else:
+                        clear = (0, np.floor((contact_at - t) / bucket))
                     if after_prefix:
                         prefix_distances.update((k, distances[k]) for k in range(len(prefix_motion.times))
                                                 if k in distances)
@@ -783,7 +812,19 @@ class PredictiveCyclePlanner(LeafSystem):
                 stop_rank = rank(stop_motion, 2)
                 retreat_rank = min(rank(retreat_motion, 3 if to_origin else 0),
                                    rank(window_motion, 3 if to_origin else 0, window_margins))
-                if keep_rank >= max(stop_rank, retreat_rank):
+                # A reaction under way (a retreat running to its refuge, a brake to a stop) goes
+                # on unless another is better by more than the noise moves these figures (see
+                # the settings). Re-ranked at every tick, options that intrude alike swapped
+                # with the noise, each swap braking the arm to start the next, and it stayed
+                # where the obstacle came (a sphere swinging down onto the goal pose).
+                reacting = not s.leg_active and t < old.end_time
+                other = max(stop_rank, retreat_rank)
+                (kept, k_level), (avoids, o_level) = keep_rank[0], other[0]
+                gain = settings.switch_gain_m / settings.nominal_step_m if kept else settings.switch_delay_s / bucket
+                replaces = avoids > kept or (avoids == kept and (
+                    o_level >= k_level + round(gain)
+                    or (o_level == k_level and other[1] - keep_rank[1] >= settings.switch_near_mm_s)))
+                if keep_rank >= max(stop_rank, retreat_rank) or (reacting and not replaces):
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
                     self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "
@@ -857,6 +898,15 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.stops += 1
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
+
+    def _parked_out_of_the_guess(self, t: float, at_rest: bool, q, prediction) -> bool:
+        """An arm at rest that nothing predicted-safe can take away stays while the best guess
+        does not reach it within the reaction horizon: further ahead the guess of a motion not
+        learnt yet is poor (a fast cylinder's guess ran on through the start pose its swing
+        turns 2 cm short of, and the arm fled into the swing), and it can still leave when the
+        guessed contact comes closer."""
+        return at_rest and not self._checker.nominal_contact(
+            self._checker.hold(q, t, t + self._settings.react_horizon_s), prediction)
 
     def _start_window(self, stop, prefix_motion, retreat: list, prediction, window_s: float, until: float = -np.inf,
                       coarseness: float = 1.0):
@@ -939,11 +989,15 @@ class PredictiveCyclePlanner(LeafSystem):
             segments = straight_segments([stop.stop_q, q], stop.stop_time_s, self._full_v, self._brake_a)
             motion = self._checker.sample(JointCommandTrajectory(segments), stop.stop_time_s,
                                           segments[-1].t1 + settings.hold_horizon_s)
-            until = min(prefix_until, self._clear_until(motion, prediction))
+            # Compared by how long each stays clear after the brake: the brake is the same for all,
+            # and a brake already in conflict made them all tie, so the origin (first) was chosen
+            # even where the obstacle was heading (a sphere swinging down onto the pose).
+            until = self._clear_until(motion, prediction)
             if best is None or until > best[0]:
                 best = (until, segments)
             if until == np.inf:
                 break
         if best is None:
             return [TimedSegment(stop.stop_time_s, stop.stop_time_s, None, stop.stop_q)], False, -np.inf
-        return best[1], best[0] == np.inf, best[0]
+        until = min(prefix_until, best[0])
+        return best[1], until == np.inf, until

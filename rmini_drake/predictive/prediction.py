@@ -16,6 +16,14 @@ bound under its own assumption, and at every time the tighter one is used:
 
 Both grow with the lead time, so far-future occupancy is wide and near-future occupancy
 tight.
+
+Apart from the occupancy, a best guess (`nominal_centres`: where the centre will most likely
+be, no uncertainty) ranks options when none is predicted safe. It is the periodic model's
+replay once one is learnt, else, while the obstacle is seen to accelerate, the recent
+motion's trend: position, velocity and acceleration fitted to the last measurements,
+extrapolated as a parabola for up to TREND_HORIZON_S and straight on from there; else the
+constant-velocity line. A constant-velocity guess says that an obstacle
+at the end of a swing stays there; the trend says it comes back.
 """
 
 from __future__ import annotations
@@ -27,6 +35,22 @@ import numpy as np
 
 CV_PREFERENCE_FACTOR = 2.0  # constant velocity is preferred to a periodic model only when this many times tighter
 MAX_RADIUS_M = 5.0  # beyond this a prediction says nothing useful: treat it as everywhere
+TREND_HORIZON_S = 1.2  # the fitted acceleration is extrapolated this far ahead, the velocity then reached beyond
+
+
+@dataclass(frozen=True)
+class Trend:
+    """The recent motion's least-squares quadratic at `made_at_s`: the best guess of where it goes next."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+    def centres(self, lead: np.ndarray) -> np.ndarray:
+        tau = np.minimum(lead, TREND_HORIZON_S)[:, None]
+        beyond = (lead - tau[:, 0])[:, None]
+        return (self.position + self.velocity * tau + 0.5 * self.acceleration * tau ** 2
+                + (self.velocity + self.acceleration * tau) * beyond)
 
 
 @dataclass(frozen=True)
@@ -89,6 +113,7 @@ class ObstaclePrediction:
     # Where it has been lately: representative positions (farthest-point samples of the
     # recent history), for planning routes around its whole sweep. None: not enough history.
     region: np.ndarray | None = None
+    trend: Trend | None = None  # the recent motion's fit (nominal_centres); None: too few measurements
 
     def __deepcopy__(self, memo):
         return self
@@ -139,6 +164,14 @@ class ObstaclePrediction:
             radii = np.where(better, p_radii, radii)
         return centres, np.minimum(radii, MAX_RADIUS_M)
 
+    def nominal_centres(self, times) -> np.ndarray:
+        """The best guess of its centre at `times` (no uncertainty): the occupancy's centres
+        while a periodic model is learnt or no trend is known, else the trend's."""
+        if self.periodic is not None or self.trend is None or not self.present:
+            return self.centres_and_radii(times)[0]
+        lead = np.maximum(np.atleast_1d(np.asarray(times, dtype=float)) - self.made_at_s, 0.0)
+        return self.trend.centres(lead)
+
 
 @dataclass(frozen=True)
 class ScenePrediction:
@@ -167,6 +200,15 @@ class ScenePrediction:
         present = [p.present for p in self.obstacles]
         per_time = [[c if seen else None for c, seen in zip(row, present)] for row in centres]
         return per_time, radii
+
+    def nominal_at_arrays(self, times) -> np.ndarray:
+        """Best-guess centres (n_times, n_obstacles, 3; NaN for an obstacle not seen yet)."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        centres = np.full((len(times), len(self.obstacles), 3), np.nan)
+        for j, p in enumerate(self.obstacles):
+            if p.present:
+                centres[:, j] = p.nominal_centres(times)
+        return centres
 
     def at_arrays(self, times) -> tuple[np.ndarray, np.ndarray]:
         """Centres (n_times, n_obstacles, 3; NaN for an obstacle not seen yet) and radii (n_times, n_obstacles)."""

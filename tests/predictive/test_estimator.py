@@ -446,3 +446,41 @@ def test_estimator_system_matches_the_track_estimator():
     for m in _measurement_set(motion, times, noise=NOISE_M).per_obstacle[0]:
         track = estimator.ingest(track, m.sample_time_s, m.position)
     np.testing.assert_allclose(dut.GetOutputPort("prediction").Eval(context).obstacles[0].position, track.x[:3])
+
+
+# The trend (the best guess that ranks options when none is predicted safe)
+
+def test_trend_at_the_end_of_a_swing_says_the_obstacle_comes_back(estimator):
+    # 0.2 Hz, 0.55 m along y: at its +y end 1.25 s after crossing the centre, no period seen yet.
+    swing = HarmonicMotion([0.6, 0.0, 0.45], [0, 1, 0], 0.55, 0.2, 0.0, appear_time_s=0.0)
+    track = _feed(estimator, swing, 0.0, 1.25)
+    prediction = estimator.predict(0, track)
+    assert prediction.periodic is None and prediction.trend is not None
+    later = 2.25
+    truth = swing.sample(later).position
+    guess = prediction.nominal_centres([later])[0]
+    straight_on = prediction.centres_and_radii([later])[0][0]
+    assert np.linalg.norm(guess - truth) < 0.08  # back toward the centre (truth: y = 0.17 m)
+    assert np.linalg.norm(straight_on - truth) > 0.3  # the constant-velocity line stays at the end
+
+
+def test_a_noisy_straight_line_has_no_trend_its_best_guess_is_the_filter_line(estimator):
+    line = ConstantVelocity([1.2, 0.3, 0.5], [-0.4, 0.1, 0.0])
+    track = _feed(estimator, line, 0.0, 2.0)
+    prediction = estimator.predict(0, track)
+    assert prediction.trend is None  # its fitted acceleration is noise
+    np.testing.assert_allclose(prediction.nominal_centres([3.0]), prediction.centres_and_radii([3.0])[0])
+
+
+def test_trend_needs_enough_measurements(estimator):
+    track = _feed(estimator, ConstantVelocity([1.2, 0.3, 0.5], [-0.4, 0.1, 0.0]), 0.0, 0.1)
+    prediction = estimator.predict(0, track)
+    assert prediction.trend is None
+    np.testing.assert_allclose(prediction.nominal_centres([1.0]), prediction.centres_and_radii([1.0])[0])
+
+
+def test_a_learnt_period_replaces_the_trend_as_the_best_guess(estimator, harmonic_track):
+    prediction = estimator.predict(0, harmonic_track)
+    assert prediction.periodic is not None
+    times = harmonic_track.t + np.array([0.3, 1.0])
+    np.testing.assert_allclose(prediction.nominal_centres(times), prediction.centres_and_radii(times)[0])

@@ -470,3 +470,77 @@ def test_a_surprise_heading_for_an_arm_at_rest_is_ranked_and_one_passing_by_is_w
         _run(dut, moving, 0.01)
         ranked = [kind for _, kind, _ in dut.metrics.events]
         assert (ranked[:1] in (["unsafe_retreat"], ["unsafe_stop"], ["keep"], ["retreat"])) == heading_in, ranked
+
+
+def _falling_onto(position, made_at, *, velocity=(0.0, 0.0, -0.8)):
+    """An obstacle of unknown motion (a second ahead it may be anywhere within ~2 m: a surprise)
+    coming down onto `position` from 0.75 m above it: its best guess reaches there within a second."""
+    above = np.asarray(position, float) + np.array([0.0, 0.0, 0.75])
+    return ScenePrediction((ObstaclePrediction(0, True, made_at, above, np.array(velocity, float),
+                                               0.003, 0.2, 3.0, 3.0, 0.01, 3.0),))
+
+
+@pytest.fixture(scope="module")
+def sphere_setting():
+    scenario = load_scenario(SCENARIO, overrides={"planning.mode": "predictive", "moving_obstacles[0].shape": "sphere",
+                                                  "moving_obstacles[0].size": [0.08]})
+    return scenario, build_planning_problem(scenario, parallelism=False)
+
+
+def test_a_surprise_does_not_send_the_arm_back_where_the_best_guess_has_the_obstacle_go(sphere_setting):
+    # Mid-leg, a sphere of unknown motion comes down onto the start pose, where the arm last
+    # rested. "Go back where the arm last came to rest" sent the arm back toward it (and a tick
+    # later, re-ranked, stopped it half-way: a sphere swinging down onto the goal pose hit an arm
+    # so stopped). Now the best guess vetoes going back and the options are ranked: the leg,
+    # heading away, goes on. The same sphere coming down 0.6 m beside the start pose: back there.
+    _, problem = sphere_setting
+    for falling_on_start in (True, False):
+        dut = _dut(sphere_setting)
+        simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
+        state = dut.cycle_state(simulator.get_context())
+        assert state.leg_active and np.allclose(state.origin_q, problem.start_q)
+        where = [0.43, 0.25, 0.42] if falling_on_start else [0.43, 0.85, 0.42]
+        _run(dut, _falling_onto(where, 1.0), 1.05, simulator=simulator)
+        after = dut.cycle_state(simulator.get_context()).command
+        kinds = [kind for _, kind, _ in dut.metrics.events]
+        assert kinds, "the conflict should be reacted to"
+        if falling_on_start:
+            assert set(kinds) == {"keep"}, kinds
+            np.testing.assert_allclose(after.final_position, problem.goal_q, atol=1e-6)
+        else:
+            assert kinds == ["unsafe_retreat"], kinds
+            np.testing.assert_allclose(after.final_position, problem.start_q, atol=1e-6)
+
+
+def test_a_ranked_reaction_under_way_is_not_swapped_tick_to_tick_by_prediction_noise(sphere_setting):
+    # A sphere, its motion known, crossing the path at 0.6 m/s toward the arm mid-leg: nothing is
+    # predicted safe and the options are ranked. Measured 5 mm / 2 cm/s noisily at every tick,
+    # options that intrude alike swapped with the noise (a retreat, another, then stop, stop,
+    # stop: each swap brakes the arm to start the next). A reaction under way is now replaced
+    # only by one with switch_gain_m more best-guess clearance.
+    rng = np.random.default_rng(1)
+    dut = _dut(sphere_setting)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
+    p, v = np.array([0.6, -0.6, 0.45]), np.array([0.0, 0.6, 0.0])
+    for t in np.arange(1.0, 1.8, 0.02):
+        at = p + v * (t - 1.0) + rng.normal(0.0, 0.005, 3)
+        measured = ScenePrediction((ObstaclePrediction(0, True, t, at, v + rng.normal(0.0, 0.02, 3),
+                                                       0.003, 0.03, 1.0, 1.0, 0.01, 3.0),))
+        _run(dut, measured, t + 0.02, simulator=simulator)
+    swaps = [kind for _, kind, _ in dut.metrics.events if kind in ("unsafe_retreat", "unsafe_stop", "retreat", "stop")]
+    assert 1 <= len(swaps) <= 2, dut.metrics.events
+
+
+def test_a_parked_arm_stays_while_the_best_guess_does_not_reach_it_within_the_reaction_horizon(sphere_setting):
+    # (When nothing predicted-safe can take it away.) A sphere 0.6 m above the start pose
+    # falling at 0.8 m/s reaches it in ~0.6 s: leave. Falling at 0.3 m/s it is still 0.2 m
+    # above after 1 s: stay, and decide again as it comes (its guess a second on was poor).
+    _, problem = sphere_setting
+    dut = _dut(sphere_setting)
+    q = problem.start_q
+    for speed, stays in ((0.8, False), (0.3, True)):
+        falling = ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([0.43, 0.25, 1.02]),
+                                                      np.array([0.0, 0.0, -speed]), 0.003, 0.02, 1.0, 1.0,
+                                                      0.01, 3.0),))
+        assert dut._parked_out_of_the_guess(0.0, True, q, falling) == stays
+        assert not dut._parked_out_of_the_guess(0.0, False, q, falling)  # a moving arm is ranked

@@ -7,7 +7,7 @@ import pytest
 
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
-from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
+from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction, Trend
 from rmini_drake.predictive.reactions import straight_segments
 from rmini_drake.predictive.spacetime import MAX_SAMPLE_DT_S, SpaceTimeChecker
 from rmini_drake.scene import ShapeSpec
@@ -357,3 +357,32 @@ def test_nominal_contact_follows_the_predicted_centres_without_their_radius_or_t
     assert dut.nominal_contact(hold, APPROACHING) == dut.nominal_contact(hold, wide)  # the radius does not count
     assert not dut.nominal_contact(hold, FAR_SLOW)
     assert not dut.nominal_contact(hold, ScenePrediction.nothing_seen(1))
+
+
+def test_nominal_contact_follows_the_trend_of_an_obstacle_at_the_end_of_its_swing(dut):
+    # At rest at x = 0.9 m (a constant-velocity guess: it stays there), its trend accelerating
+    # it back toward the arm at 1 m/s^2: it reaches the arm holding HOME within 1 s.
+    still = ScenePrediction((dataclasses.replace(FAR_SLOW.obstacles[0], position=np.array([0.9, 0.0, 0.5]),
+                                                 velocity=np.zeros(3)),))
+    trend = Trend(np.array([0.9, 0.0, 0.5]), np.zeros(3), np.array([-1.0, 0.0, 0.0]))
+    turning = ScenePrediction((dataclasses.replace(still.obstacles[0], trend=trend),))
+    hold = dut.hold(HOME, 0.0, 1.2)
+    assert not dut.nominal_contact(hold, still)
+    assert dut.nominal_contact(hold, turning)
+    assert not dut.nominal_contact(hold, turning, until_s=0.5)  # still 0.775 m off at 0.5 s
+    # Distances measured at the occupancy's centres (another place) are not taken for the trend's.
+    cache = {}
+    dut.intrusion(hold, turning, MARGIN_M, cache=cache)
+    assert cache and dut.nominal_contact(hold, turning, cache=cache)
+    assert not dut.nominal_contact(hold, still, cache=cache)
+
+
+def test_nominal_clearance_is_the_least_best_guess_distance_up_to_its_ceiling(dut):
+    hold = dut.hold(HOME, 0.0, 1.2)  # the obstacle's centre comes from x = 1.5 to 0.78 m
+    centres = APPROACHING.nominal_at_arrays(hold.times)
+    exact = min(float(dut.distances(HOME, [row[0]])[0]) for row in centres)
+    assert 0.05 < exact < 1.0
+    assert dut.nominal_clearance(hold, APPROACHING, ceiling_m=10.0) == pytest.approx(exact)
+    assert dut.nominal_clearance(hold, APPROACHING, ceiling_m=0.05) == 0.05  # nothing below it
+    assert dut.nominal_clearance(hold, APPROACHING, until_s=0.5, ceiling_m=10.0) > exact + 0.2  # 0.42 m farther then
+    assert dut.nominal_clearance(hold, ScenePrediction.nothing_seen(1), ceiling_m=0.1) == 0.1
