@@ -797,10 +797,9 @@ class PredictiveCyclePlanner(LeafSystem):
                     intrusion = np.round(self._checker.intrusion(motion, prediction, margins, cache=distances) / 1e-3)
                     until = self._clear_until(motion, prediction, distances, margins)
                     guess_until = t + settings.nominal_horizon_s
-                    contact_at = self._checker.first_nominal_contact(motion, prediction, guess_until, cache=distances)
+                    contact_at, guess = self._checker.nominal_guess(motion, prediction, guess_until, cache=distances,
+                                                                    ceiling_m=settings.nominal_ceiling_m)
                     if contact_at == np.inf:
-                        guess = self._checker.nominal_clearance(motion, prediction, guess_until, cache=distances,
-                                                                ceiling_m=settings.nominal_ceiling_m)
                         clear = (1, np.floor(guess / settings.nominal_step_m))
                     else:
                         clear = (0, np.floor((contact_at - t) / bucket))

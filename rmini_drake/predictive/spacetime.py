@@ -296,49 +296,34 @@ class SpaceTimeChecker:
 
     def nominal_contact(self, motion: SampledMotion, prediction: ScenePrediction, until_s: float = np.inf,
                         cache: dict | None = None) -> bool:
-        """Whether the motion touches an obstacle that follows its predicted centres exactly (no
-        uncertainty radius, no margin) at a sample up to until_s: `nominal_clearance` below 0."""
-        return self.first_nominal_contact(motion, prediction, until_s, cache=cache) < np.inf
+        """Whether the motion touches an obstacle that follows its best-guess centres (see
+        nominal_guess) at a sample up to until_s."""
+        return self.nominal_guess(motion, prediction, until_s, cache=cache)[0] < np.inf
 
-    def first_nominal_contact(self, motion: SampledMotion, prediction: ScenePrediction, until_s: float = np.inf,
-                              cache: dict | None = None) -> float:
-        """The time of the motion's first sample up to until_s touching an obstacle that follows
-        its best-guess centres (see nominal_clearance; inf: none)."""
-        centres, same = self._nominal_centres(motion, prediction, cache)
-        if centres.shape[1] == 0:
-            return np.inf
-        seen = ~np.isnan(centres[:, :, 0])
-        for k, d in self._measured(motion, centres, np.zeros(centres.shape[:2]), seen, until_s, same):
-            if np.any(seen[k] & (d < 0.0)):
-                return float(motion.times[k])
-        return np.inf
-
-    @staticmethod
-    def _nominal_centres(motion: SampledMotion, prediction: ScenePrediction, cache: dict | None):
-        """Best-guess centres per sample, and the cache entries measured at those same centres."""
+    def nominal_guess(self, motion: SampledMotion, prediction: ScenePrediction, until_s: float = np.inf, *,
+                      ceiling_m: float = 0.0, cache: dict | None = None) -> tuple[float, float]:
+        """The best guess of what the motion meets, for ranking options none of which is
+        predicted safe: the obstacles follow their best-guess centres (ScenePrediction's nominal
+        centres: the periodic replay, or the recent motion's trend; no uncertainty radius, no
+        margin). Returns (the time of the first sample up to until_s touching one, inf: none;
+        the least distance up to then where below ceiling_m, else ceiling_m). One walk: samples
+        proved to keep ceiling_m are not measured, and it ends at the first contact.
+        cache: as `intrusion`'s; only its samples measured at the same centres are reused, and it
+        is not written to (its entries stay those of the occupancy's centres)."""
         centres = prediction.nominal_at_arrays(motion.times)
+        if centres.shape[1] == 0:
+            return np.inf, ceiling_m
         same = {k: v for k, v in (cache or {}).items() if isinstance(k, (int, np.integer))
                 and k < len(motion.times) and np.array_equal(v[0], centres[k], equal_nan=True)}
-        return centres, same
-
-    def nominal_clearance(self, motion: SampledMotion, prediction: ScenePrediction, until_s: float = np.inf, *,
-                          ceiling_m: float = 0.0, cache: dict | None = None) -> float:
-        """The motion's least distance, at its samples up to until_s, from the obstacles following
-        their best-guess centres (ScenePrediction's nominal centres: the periodic replay, or the
-        recent motion's trend; no uncertainty radius, no margin), where it is below ceiling_m
-        (ceiling_m where it never is: samples proved to keep it are not measured): the best guess
-        of what will happen, for ranking options none of which is predicted safe. cache: as
-        `intrusion`'s; only its samples measured at the same centres are reused, and it is not
-        written to (its entries stay those of the occupancy's centres)."""
-        centres, same = self._nominal_centres(motion, prediction, cache)
-        if centres.shape[1] == 0:
-            return ceiling_m
         seen = ~np.isnan(centres[:, :, 0])
         kept = np.full(centres.shape[:2], ceiling_m)  # what each sample must keep to add nothing
         least = ceiling_m
         for k, d in self._measured(motion, centres, kept, seen, until_s, same):
-            least = min(least, float(np.min(np.where(seen[k], d, np.inf))))
-        return least
+            nearest = float(np.min(np.where(seen[k], d, np.inf)))
+            least = min(least, nearest)
+            if nearest < 0.0:
+                return float(motion.times[k]), least
+        return np.inf, least
 
     def min_slack(self, motion: SampledMotion, prediction: ScenePrediction) -> float:
         """The smallest clearance minus requirement over the motion (no early exit)."""

@@ -377,12 +377,12 @@ def test_nominal_contact_follows_the_trend_of_an_obstacle_at_the_end_of_its_swin
     assert not dut.nominal_contact(hold, still, cache=cache)
 
 
-def test_nominal_clearance_is_the_least_best_guess_distance_up_to_its_ceiling(dut):
+def test_nominal_guess_clearance_is_the_least_best_guess_distance_up_to_its_ceiling(dut):
     hold = dut.hold(HOME, 0.0, 1.2)  # the obstacle's centre comes from x = 1.5 to 0.78 m
     centres = APPROACHING.nominal_at_arrays(hold.times)
     exact = min(float(dut.distances(HOME, [row[0]])[0]) for row in centres)
     assert 0.05 < exact < 1.0
-    assert dut.nominal_clearance(hold, APPROACHING, ceiling_m=10.0) == pytest.approx(exact)
-    assert dut.nominal_clearance(hold, APPROACHING, ceiling_m=0.05) == 0.05  # nothing below it
-    assert dut.nominal_clearance(hold, APPROACHING, until_s=0.5, ceiling_m=10.0) > exact + 0.2  # 0.42 m farther then
-    assert dut.nominal_clearance(hold, ScenePrediction.nothing_seen(1), ceiling_m=0.1) == 0.1
+    assert dut.nominal_guess(hold, APPROACHING, ceiling_m=10.0)[1] == pytest.approx(exact)
+    assert dut.nominal_guess(hold, APPROACHING, ceiling_m=0.05)[1] == 0.05  # nothing below it
+    assert dut.nominal_guess(hold, APPROACHING, until_s=0.5, ceiling_m=10.0)[1] > exact + 0.2  # 0.42 m farther then
+    assert dut.nominal_guess(hold, ScenePrediction.nothing_seen(1), ceiling_m=0.1)[1] == 0.1
