@@ -73,7 +73,7 @@ class PeriodicModel:
         end = self.times[-1]
         periods = np.maximum(1, np.ceil((times - end) / self.period_s - 1e-9)).astype(int)
         back = times - periods * self.period_s
-        back = np.clip(back, self.times[0], end)
+        back = np.minimum(np.maximum(back, self.times[0]), end)
         return cubic_on_grid(self.times, self.positions, back), periods
 
 
@@ -84,10 +84,11 @@ def cubic_on_grid(grid: np.ndarray, values: np.ndarray, times: np.ndarray) -> np
     if n < 4:
         return np.stack([np.interp(times, grid, values[:, k]) for k in range(values.shape[1])], axis=1)
     step = (grid[-1] - grid[0]) / (n - 1)
-    u = np.clip((np.asarray(times, dtype=float) - grid[0]) / step, 0.0, n - 1.0)
-    i = np.minimum(np.floor(u).astype(int), n - 2)
+    # (np.minimum / np.maximum: np.clip's overhead was a third of this on the planner's short arrays.)
+    u = np.minimum(np.maximum((np.asarray(times, dtype=float) - grid[0]) / step, 0.0), n - 1.0)
+    i = np.minimum(u.astype(int), n - 2)
     f = (u - i)[:, None]
-    p0, p1, p2, p3 = (values[np.clip(i + d, 0, n - 1)] for d in (-1, 0, 1, 2))
+    p0, p1, p2, p3 = values[np.maximum(i - 1, 0)], values[i], values[i + 1], values[np.minimum(i + 2, n - 1)]
     return 0.5 * ((2.0 * p1) + (p2 - p0) * f + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * f ** 2
                   + (3.0 * p1 - p0 - 3.0 * p2 + p3) * f ** 3)
 

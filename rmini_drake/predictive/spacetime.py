@@ -142,18 +142,6 @@ class SpaceTimeChecker:
         self.queries += 1
         return self._distances.distances(q, self._placed(row))
 
-    def _certified(self, reference, q, row, needed) -> bool:
-        """Whether a sample already measured (reference: joints, centres, distances) proves this
-        one clear: d(q', c') >= d(q, c) - (how far any arm point moves from q to q') - |c' - c|.
-        Far from the obstacles most samples of a motion need no query of their own."""
-        if reference is None:
-            return False
-        q_ref, c_ref, d_ref = reference
-        arm = float(self._bounds @ np.abs(q - q_ref))
-        bound = d_ref - arm - np.linalg.norm(row - c_ref, axis=1)  # NaN where either is unseen
-        seen = ~np.isnan(row[:, 0])
-        return bool(np.all(~seen | (bound >= needed)))
-
     @staticmethod
     def _cache_certified(cache: dict, keys: list, centres: np.ndarray, needed: np.ndarray, seen: np.ndarray):
         """Per sample: a cached distance (same joints, other obstacle centres) proves it clear."""
@@ -196,18 +184,26 @@ class SpaceTimeChecker:
         skip = ~np.any(seen & np.isfinite(needed), axis=1)
         if cache:
             skip |= self._cache_certified(cache, keys, centres, needed, seen)
-        reference = None  # the last sample measured here
-        indices = list(range(n))
+        indices = np.arange(n)
         if order:
             first = [k for k in order if 0 <= k < n]
-            indices = first + [k for k in indices if k not in set(first)]
-        for k in indices:
-            if skip[k]:
-                continue
+            tried = set(first)
+            indices = np.array(first + [k for k in range(n) if k not in tried], dtype=int)
+        # Visited in that order; each sample not skipped is proved clear by the last sample
+        # measured here (the reference, see _proved_by) or measured itself. The proof is worked
+        # out for all the samples still to visit at once after each measurement.
+        todo = np.flatnonzero(~skip[indices])
+        reference = None
+        while len(todo):
+            if reference is not None:
+                todo = todo[~self._proved_by(reference, motion.qs[indices[todo]], centres[indices[todo]],
+                                             needed[indices[todo]], seen[indices[todo]])]
+                if not len(todo):
+                    break
+            k = int(indices[todo[0]])
+            todo = todo[1:]
             key = keys[k]
             # (An entry this check wrote for a shared key is the reference itself.)
-            if self._certified(reference, motion.qs[k], centres[k], needed[k]):
-                continue
             d = self._query(motion.qs[k], centres[k])
             reference = (motion.qs[k], centres[k], d)
             if cache is not None:
@@ -222,6 +218,16 @@ class SpaceTimeChecker:
                     continue  # only the between-samples allowance failed, and finer samples pass
                 return Conflict(float(motion.times[k]), j, float(slack[j]))
         return None
+
+    def _proved_by(self, reference, qs, rows, needed, seen) -> np.ndarray:
+        """Per sample (joints qs, centres rows): whether a sample already measured (reference:
+        joints, centres, distances) proves it keeps `needed`: d(q', c') >= d(q, c) - (how far
+        any arm point moves from q to q') - |c' - c|. Far from the obstacles most samples of a
+        motion need no query of their own."""
+        q_ref, c_ref, d_ref = reference
+        arm = np.abs(qs - q_ref) @ self._bounds
+        bound = d_ref - arm[:, None] - np.linalg.norm(rows - c_ref, axis=2)  # NaN where either is unseen
+        return np.all(~seen | (bound >= needed), axis=1)
 
     def parked_clear_until(self, poses, t0: float, t1: float, prediction: ScenePrediction, margin_m: float, *,
                            coarseness: float = 1.0, refine: bool = True) -> list[float]:
@@ -277,16 +283,22 @@ class SpaceTimeChecker:
         """(k, distances) for each sample up to until_s with an obstacle seen (and wanted[k])
         that no sample measured before it proves to keep `needed` (samples so proved have
         nothing to add); cached distances (key: sample index) are reused, new ones cached."""
+        times = motion.times
+        wanted = np.ones(len(times), dtype=bool) if wanted is None else np.asarray(wanted, dtype=bool)
+        todo = np.flatnonzero(seen.any(axis=1) & wanted & (times <= until_s))
+        cached = np.array([cache is not None and int(k) in cache for k in todo], dtype=bool)
         reference = None
-        for k in range(len(motion.times)):
-            if motion.times[k] > until_s:
-                break
-            if not seen[k].any() or (wanted is not None and not wanted[k]):
-                continue
-            if cache is not None and k in cache:
+        while len(todo):
+            if reference is not None:
+                # Proved by the last sample measured: nothing to add (cached samples still count).
+                keep = cached | ~self._proved_by(reference, motion.qs[todo], centres[todo], needed[todo], seen[todo])
+                todo, cached = todo[keep], cached[keep]
+                if not len(todo):
+                    break
+            k, from_cache = int(todo[0]), bool(cached[0])
+            todo, cached = todo[1:], cached[1:]
+            if from_cache:
                 d = cache[k][1]
-            elif self._certified(reference, motion.qs[k], centres[k], needed[k]):
-                continue
             else:
                 d = self._query(motion.qs[k], centres[k])
                 if cache is not None:

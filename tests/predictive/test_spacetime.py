@@ -147,7 +147,7 @@ def test_cache_gives_the_same_clear_answer_with_fewer_queries(world):
     # Measured with samples certified by their own queries only (no measured neighbour), so the
     # cache alone is what saves queries.
     dut = SpaceTimeChecker(world)
-    dut._certified = lambda *args: False
+    dut._proved_by = lambda reference, qs, *rest: np.zeros(len(qs), dtype=bool)
     motion, _ = _turn_motion(dut)
     cache = {}
     assert dut.first_conflict(motion, FAR_SLOW, MARGIN_M, cache=cache) is None
@@ -292,7 +292,7 @@ def test_samples_proved_clear_by_a_measured_one_skip_their_query_and_change_no_a
     # d(q', c') >= d(q, c) - (arm displacement bound q -> q') - |c' - c|: a motion far from the
     # obstacle is certified by a few queries; the answer is the one a query per sample gives.
     dut, every_sample = SpaceTimeChecker(world), SpaceTimeChecker(world)
-    every_sample._certified = lambda *args: False
+    every_sample._proved_by = lambda reference, qs, *rest: np.zeros(len(qs), dtype=bool)
     motion, _ = _turn_motion(dut)
     conflict = dut.first_conflict(motion, prediction, MARGIN_M)
     assert conflict == every_sample.first_conflict(motion, prediction, MARGIN_M)
