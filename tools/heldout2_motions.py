@@ -10,13 +10,8 @@ import os
 import sys
 
 import numpy as np
-import yaml
+from battery_files import POSES, PREDICTIVE, dump, write_experiment
 
-POSES = {"initial": {"pose": [0.0, 0.71, 0.0, 0.71, 0.43, 0.25, 0.42]},
-         "goal": {"pose": [0.0, 0.71, 0.0, 0.71, 0.46, -0.29, 0.43]}}
-PREDICTIVE = {"planning": {"mode": "predictive", "latency": "measured"},
-              "perception": {"rate_hz": 30.0, "noise_std_m": 0.005, "latency_s": 0.03},
-              "speed_scaling": 0.5, "duration_s": 60.0}
 START_TOOL = np.array([0.43, 0.25, 0.42])
 GOAL_TOOL = np.array([0.46, -0.29, 0.43])
 TRACK_S = 70.0  # waypoint tracks run at least this long (the runs are 60 s)
@@ -133,29 +128,18 @@ DRAW_ORDER = ["h2_lunge_at_start", "h2_parked_in_path", "h2_fast_dash", "h2_tilt
               "h2_random_fast", "h2_goal_squatter", "h2_blurred_sideways"]
 
 
-def _dump(path: str, header: str, data: dict):
-    with open(path, "w") as f:
-        f.write(header)
-        yaml.safe_dump(data, f, sort_keys=False, default_flow_style=None, width=120)
-
-
 def main(out: str):
     rng = np.random.default_rng(2026)
     for name in DRAW_ORDER:
         description, obstacles, overrides = MOTIONS[name]
         scenario = {"name": name, **POSES, "moving_obstacles": obstacles(rng), **PREDICTIVE, **overrides}
-        _dump(os.path.join(out, name + ".yaml"),
+        dump(os.path.join(out, name + ".yaml"),
               f"# {description}\n# Written for predictive mode after its development (tools/heldout2_motions.py).\n",
               scenario)
-    rows = [{"label": name[3:], "scenario": name + ".yaml", "baseline": "obstacle-free"} for name in DRAW_ORDER]
-    rows.append({"label": "obstacle-free", "scenario": "h2_tilted_swing.yaml",
-                 "set": ["moving_obstacles[0].appear_time_s=1000000"]})
-    _dump(os.path.join(out, "predictive_heldout2.yaml"),
-          "# Predictive mode on eight more motions written after it was developed (each file says what\n"
-          "# moves how; tools/heldout2_motions.py writes them), against an obstacle-free baseline (README).\n"
-          "#   rmini experiment scenarios/predictive_heldout2.yaml --iterations 2 --duration 60\n",
-          {"name": "predictive_heldout2", "iterations": 2, "first_seed": 1, "workers": 2,
-           "random_obstacle_phase": False, "rows": rows})
+    header = ("# Predictive mode on eight more motions written after it was developed (each file says what\n"
+              "# moves how; tools/heldout2_motions.py writes them), against an obstacle-free baseline (README).\n"
+              "#   rmini experiment scenarios/predictive_heldout2.yaml --iterations 2 --duration 60\n")
+    write_experiment(out, "predictive_heldout2", DRAW_ORDER, "h2_tilted_swing.yaml", header)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,155 @@
+"""Writes a third held-out battery, drawn at random: scenarios/r3_*.yaml and scenarios/predictive_random3.yaml.
+
+The first two batteries were motions a person chose; this one is drawn from a stated
+distribution, so nobody picked where the obstacles go. Written on 2026-12-20 before
+predictive mode was run on any of them. Seeded (2027): running this again writes the same files.
+
+* harmonic (half of them): a sphere, box or upright cylinder swinging on a random 3-D axis
+  through a random point of the crossing region (x 0.45-0.8 m, |y| <= 0.3 m, z 0.3-0.8 m),
+  amplitude 0.2-0.6 m, peak speed 0.2-1.5 m/s, random phase, appearing at 1-6 s;
+* waypoints (the other half): random points in front of the arm (x 0.35-1.2 m, |y| <= 0.6 m,
+  z 0.2-0.9 m) at 0.2-1.5 m/s per stretch, pausing 0.3-3 s at 30 % of them; never repeats.
+
+A draw is kept only if a zero-contact answer exists for an arm that parks: the arm parked at
+the start or at the goal pose keeps at least MIN_PARKED_CLEARANCE_M of true clearance from it
+for the whole run (the file header says which pose and how much), and it does not appear
+inside the arm parked at the start. It may still appear next to (or on) an arm that is
+crossing between the poses when it appears, which no prediction can answer: each header gives
+its clearance at its appearance from the arm at the start, at the goal and along the straight
+joint-space crossing between them, so such a contact can be told from a prediction's.
+
+    .venv/bin/python tools/random_motions.py scenarios
+"""
+
+import os
+import sys
+import tempfile
+
+import numpy as np
+import yaml
+from battery_files import POSES, PREDICTIVE, dump, write_experiment
+
+from rmini_drake.scenario.loader import build_planning_problem, load_scenario
+from rmini_drake.systems.collision_monitor import ObstacleDistances
+
+COUNT = 10
+RUN_S = 60.0
+TRACK_S = 70.0
+MIN_PARKED_CLEARANCE_M = 0.03
+
+
+def _r(x) -> float:
+    return round(float(x), 3)
+
+
+def _shape(rng) -> tuple[str, list]:
+    kind = rng.choice(["sphere", "box", "cylinder"])
+    if kind == "sphere":
+        return "sphere", [_r(rng.uniform(0.04, 0.1))]
+    if kind == "box":
+        return "box", [_r(rng.uniform(0.06, 0.16)) for _ in range(3)]
+    return "cylinder", [_r(rng.uniform(0.03, 0.08)), _r(rng.uniform(0.2, 1.0))]
+
+
+def _unit(rng) -> np.ndarray:
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+def harmonic(rng) -> tuple[str, dict]:
+    shape, size = _shape(rng)
+    through = np.array([rng.uniform(0.45, 0.8), rng.uniform(-0.3, 0.3), rng.uniform(0.3, 0.8)])
+    axis, amplitude = _unit(rng), rng.uniform(0.2, 0.6)
+    centre = through + rng.uniform(-0.5, 0.5) * amplitude * axis
+    speed = rng.uniform(0.2, 1.5)
+    frequency = speed / (2 * np.pi * amplitude)
+    obstacle = {"name": "obstacle", "shape": shape, "size": size, "appear_time_s": _r(rng.uniform(1.0, 6.0)),
+                "harmonic": {"center": [_r(c) for c in centre], "axis": [_r(a) for a in axis],
+                             "amplitude_m": _r(amplitude), "frequency_hz": _r(frequency),
+                             "phase_rad": _r(rng.uniform(0, 2 * np.pi))}}
+    what = (f"a {shape} {size} swinging {amplitude:.2f} m on axis {np.round(axis, 2).tolist()} at "
+            f"{frequency:.2f} Hz (peak {speed:.2f} m/s)")
+    return what, obstacle
+
+
+def waypoints(rng) -> tuple[str, dict]:
+    shape, size = _shape(rng)
+
+    def point():
+        return np.array([rng.uniform(0.35, 1.2), rng.uniform(-0.6, 0.6), rng.uniform(0.2, 0.9)])
+
+    p = point()
+    points, times, t = [p], [0.0], 0.0
+    low, high = sorted(rng.uniform(0.2, 1.5, size=2))
+    while t < TRACK_S:
+        q = point()
+        t += np.linalg.norm(q - p) / rng.uniform(low, high)
+        points.append(q), times.append(t)
+        if rng.random() < 0.3:
+            t += rng.uniform(0.3, 3.0)
+            points.append(q), times.append(t)
+        p = q
+    obstacle = {"name": "obstacle", "shape": shape, "size": size, "appear_time_s": _r(rng.uniform(1.0, 6.0)),
+                "waypoints": {"points": [[_r(c) for c in p] for p in points], "times_s": [_r(t) for t in times],
+                              "loop": False}}
+    return f"a {shape} {size} between random points at {low:.2f}-{high:.2f} m/s, pausing at some", obstacle
+
+
+def parked_clearances(scenario: dict) -> tuple[float, float, float] | None:
+    """True clearance of the arm parked at the start and at the goal over the run, and at its
+    appearance from the arm anywhere on the straight crossing (None: it appears inside the arm
+    at the start, which the loader refuses)."""
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        yaml.safe_dump(scenario, f)
+    try:
+        loaded = load_scenario(f.name)
+        problem = build_planning_problem(loaded, parallelism=False)
+    except Exception:  # noqa: BLE001 - any refusal by the loader rejects the draw
+        return None
+    finally:
+        os.unlink(f.name)
+    distances = ObstacleDistances(problem.world, 0.5)
+    motion = loaded.moving_obstacles[0].motion
+    entry = motion.sample(loaded.moving_obstacles[0].appear_time_s).position
+    crossing = [problem.start_q + f * (problem.goal_q - problem.start_q) for f in np.linspace(0.0, 1.0, 11)]
+    at_entry = min(float(distances.distances(q, [entry])[0]) for q in crossing)
+    result = []
+    for q in (problem.start_q, problem.goal_q):
+        nearest = np.inf
+        for t in np.arange(0.0, RUN_S, 0.02):
+            sample = motion.sample(t)
+            if sample.present:
+                nearest = min(nearest, float(distances.distances(q, [sample.position])[0]))
+        result.append(nearest)
+    return result[0], result[1], at_entry
+
+
+def main(out: str):
+    rng = np.random.default_rng(2027)
+    names, drawn, rejected = [], 0, 0
+    while len(names) < COUNT:
+        kind = "harmonic" if len(names) % 2 == 0 else "waypoints"
+        what, obstacle = (harmonic if kind == "harmonic" else waypoints)(rng)
+        drawn += 1
+        name = f"r3_{len(names) + 1:02d}_{kind}"
+        scenario = {"name": name, **POSES, "moving_obstacles": [obstacle], **PREDICTIVE}
+        clear = parked_clearances(scenario)
+        if clear is None or max(clear[:2]) < MIN_PARKED_CLEARANCE_M:
+            rejected += 1
+            continue
+        header = (f"# Drawn at random (tools/random_motions.py, seed 2027): {what}.\n"
+                  f"# Parked true clearance over {RUN_S:.0f} s: start {clear[0]:.3f} m, goal {clear[1]:.3f} m; "
+                  f"at its appearance, from the arm crossing: {clear[2]:.3f} m.\n")
+        dump(os.path.join(out, name + ".yaml"), header, scenario)
+        names.append(name)
+        print(f"{name}: {what}; parked clearance start {clear[0]:.3f} m, goal {clear[1]:.3f} m, "
+              f"at its appearance from the crossing arm {clear[2]:.3f} m")
+    print(f"{drawn} drawn, {rejected} rejected (no pose parked clear, or it appears inside the arm)")
+    header = ("# Predictive mode on ten motions drawn at random after it was developed (each file says what\n"
+              "# moves how; tools/random_motions.py draws them), against an obstacle-free baseline (README).\n"
+              "#   rmini experiment scenarios/predictive_random3.yaml --iterations 2 --duration 60\n")
+    write_experiment(out, "predictive_random3", names, names[0] + ".yaml", header)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "scenarios")
