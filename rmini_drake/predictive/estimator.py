@@ -29,6 +29,12 @@ is re-seeded from the manoeuvre filter and the manoeuvre filter is used until th
 one has been consistent again for `SMOOTH_SETTLE_SAMPLES` samples. A parked post's
 velocity is then known to ~5 cm/s instead of ~14 cm/s, which is what lets an arm work
 next to it.
+
+Besides the occupancy, two best guesses of where the obstacle goes next (they only rank
+options none of which is predicted safe; see prediction.py): the trend (`fit_trend`, a
+parabola through the last 0.8 s) and, before a period is learnt, the analog (`fit_analog`:
+the past moment whose position and velocity were nearest the present ones, and what
+followed it), so a swing's second pass is known to turn where its first one did.
 """
 
 from __future__ import annotations
@@ -40,7 +46,14 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from rmini_drake.predictive.measurements import MeasurementSet
-from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction, Trend, cubic_on_grid
+from rmini_drake.predictive.prediction import (
+    Analog,
+    ObstaclePrediction,
+    PeriodicModel,
+    ScenePrediction,
+    Trend,
+    cubic_on_grid,
+)
 
 HISTORY_S = 40.0
 GRID_S = 0.05
@@ -83,6 +96,17 @@ TREND_WINDOW_S = 0.8
 TREND_MIN_SAMPLES = 8
 TREND_MIN_SPAN_S = 0.4
 TREND_SIGNIFICANCE = 3.0
+# The analog (the best guess from what followed a past state like the present one): searched
+# for over the last ANALOG_WINDOW_S, at least ANALOG_MIN_LAG_S back (what is just behind the
+# present is the present); a match is within ANALOG_POSITION_M of the present position and
+# ANALOG_VELOCITY_MPS + ANALOG_VELOCITY_FRACTION x its speed of its velocity. Not for an
+# obstacle slower than ANALOG_MIN_SPEED_MPS: when a still one moves its past does not say.
+ANALOG_WINDOW_S = 20.0
+ANALOG_MIN_LAG_S = 0.6
+ANALOG_POSITION_M = 0.06
+ANALOG_VELOCITY_MPS = 0.15
+ANALOG_VELOCITY_FRACTION = 0.15
+ANALOG_MIN_SPEED_MPS = 0.15
 
 
 @dataclass(frozen=True)
@@ -192,6 +216,31 @@ def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_
     if norm > accel_bound_mps2:
         acceleration = acceleration * (accel_bound_mps2 / norm)
     return Trend(position, velocity, acceleration)
+
+
+def fit_analog(times: np.ndarray, positions: np.ndarray, t_now: float, position: np.ndarray,
+               velocity: np.ndarray) -> Analog | None:
+    """The past moment (ANALOG_* above) whose smoothed position and velocity are nearest the
+    present estimate, and the history after it; None when none is near enough, the history
+    is too short, or the obstacle is (nearly) still."""
+    speed = float(np.linalg.norm(velocity))
+    if speed < ANALOG_MIN_SPEED_MPS or not len(times):
+        return None
+    grid = np.arange(t_now, max(times[0], t_now - ANALOG_WINDOW_S) - 1e-9, -GRID_S)[::-1]
+    lag = int(round(ANALOG_MIN_LAG_S / GRID_S))
+    if len(grid) < lag + len(SAVITZKY_GOLAY_7):
+        return None
+    X = _smoothed(np.stack([np.interp(grid, times, positions[:, k]) for k in range(3)], axis=1))
+    V = np.gradient(X, GRID_S, axis=0)
+    last = len(grid) - lag
+    velocity_tolerance = ANALOG_VELOCITY_MPS + ANALOG_VELOCITY_FRACTION * speed
+    dp = np.linalg.norm(X[:last] - position, axis=1) / ANALOG_POSITION_M
+    dv = np.linalg.norm(V[:last] - velocity, axis=1) / velocity_tolerance
+    score = np.where((dp <= 1.0) & (dv <= 1.0), dp ** 2 + dv ** 2, np.inf)
+    i = int(np.argmin(score))
+    if not np.isfinite(score[i]):
+        return None
+    return Analog(offset=np.asarray(position, dtype=float) - X[i], times=grid[i:] - grid[i], positions=X[i:])
 
 
 def _kalman_predict(x, P, dt, q):
@@ -417,7 +466,9 @@ class TrackEstimator:
             base_radius_m=spec.confidence * position_std, confidence=spec.confidence,
             max_speed_mps=spec.max_speed_mps, region=self._region(track),
             periodic=track.periodic,
-            trend=fit_trend(track.history_t, track.history_z, track.t, spec.noise_std_m, accel_bound))
+            trend=fit_trend(track.history_t, track.history_z, track.t, spec.noise_std_m, accel_bound),
+            analog=None if track.periodic is not None else fit_analog(track.history_t, track.history_z, track.t,
+                                                                      x[:3], x[3:]))
 
 
 @dataclass(frozen=True)

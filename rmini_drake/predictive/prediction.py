@@ -19,11 +19,14 @@ tight.
 
 Apart from the occupancy, a best guess (`nominal_centres`: where the centre will most likely
 be, no uncertainty) ranks options when none is predicted safe. It is the periodic model's
-replay once one is learnt, else, while the obstacle is seen to accelerate, the recent
-motion's trend: position, velocity and acceleration fitted to the last measurements,
-extrapolated as a parabola for up to TREND_HORIZON_S and straight on from there; else the
-constant-velocity line. A constant-velocity guess says that an obstacle
-at the end of a swing stays there; the trend says it comes back.
+replay once one is learnt; else, when the obstacle has been in the state it is in now before
+(about here, about this velocity: an `Analog`), what it did next that time; else, while it is
+seen to accelerate, the recent motion's trend: position, velocity and acceleration fitted
+to the last measurements, extrapolated as a parabola for up to TREND_HORIZON_S and straight
+on from there; else the constant-velocity line. A constant-velocity guess says that an
+obstacle at the end of a swing stays there; the trend says it comes back; only the analog
+knows, on a swing's second pass and before a period is learnt, that the swing turns where it
+turned the first time (the trend had a cylinder plunge on through the pose it stops short of).
 """
 
 from __future__ import annotations
@@ -51,6 +54,23 @@ class Trend:
         beyond = (lead - tau[:, 0])[:, None]
         return (self.position + self.velocity * tau + 0.5 * self.acceleration * tau ** 2
                 + (self.velocity + self.acceleration * tau) * beyond)
+
+
+@dataclass(frozen=True)
+class Analog:
+    """What the obstacle did after it was last in a state like the present one: the history
+    from that moment on (`times` from 0, `positions`), moved by `offset` onto the present
+    position, and replayed again from the match once it has run out (the present matched a
+    state `times[-1]` ago: the motion repeats with that lag, at least locally)."""
+
+    offset: np.ndarray
+    times: np.ndarray
+    positions: np.ndarray
+
+    def centres(self, lead: np.ndarray) -> np.ndarray:
+        lag = self.times[-1]
+        u = np.mod(np.asarray(lead, dtype=float), lag)
+        return self.offset + np.stack([np.interp(u, self.times, self.positions[:, k]) for k in range(3)], axis=1)
 
 
 @dataclass(frozen=True)
@@ -115,6 +135,7 @@ class ObstaclePrediction:
     # recent history), for planning routes around its whole sweep. None: not enough history.
     region: np.ndarray | None = None
     trend: Trend | None = None  # the recent motion's fit (nominal_centres); None: too few measurements
+    analog: Analog | None = None  # what followed the last state like the present one (nominal_centres)
 
     def __deepcopy__(self, memo):
         return self
@@ -167,11 +188,13 @@ class ObstaclePrediction:
 
     def nominal_centres(self, times) -> np.ndarray:
         """The best guess of its centre at `times` (no uncertainty): the occupancy's centres
-        while a periodic model is learnt or no trend is known, else the trend's."""
-        if self.periodic is not None or self.trend is None or not self.present:
+        while a periodic model is learnt, else the analog's, else the trend's, else the
+        occupancy's (the constant-velocity line)."""
+        guess = self.analog or self.trend
+        if self.periodic is not None or guess is None or not self.present:
             return self.centres_and_radii(times)[0]
         lead = np.maximum(np.atleast_1d(np.asarray(times, dtype=float)) - self.made_at_s, 0.0)
-        return self.trend.centres(lead)
+        return guess.centres(lead)
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,7 @@
 """TrackEstimator, fit_period and the ObstacleEstimator system: what is learnt from measurements alone."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.common.value import AbstractValue
@@ -484,3 +486,47 @@ def test_a_learnt_period_replaces_the_trend_as_the_best_guess(estimator, harmoni
     assert prediction.periodic is not None
     times = harmonic_track.t + np.array([0.3, 1.0])
     np.testing.assert_allclose(prediction.nominal_centres(times), prediction.centres_and_radii(times)[0])
+
+
+# The analog (what followed the last state like the present one: the best guess before a period is learnt)
+
+def test_analog_on_a_swings_second_pass_knows_where_it_turns(estimator):
+    # The paper's cylinder (0.6 Hz, x between 0.3 and 1.7 m), 2.3 s after it appeared: heading
+    # for the near end for the second time, one period seen, too little to learn it.
+    track = _feed(estimator, HARMONIC, 0.0, 2.3)
+    prediction = estimator.predict(0, track)
+    assert prediction.periodic is None and prediction.analog is not None
+    turn, back = (0.75 + 1.0) / 0.6, 3.2  # the near end (x = 0.3 m), and 0.28 s later (x = 0.66 m)
+    guess = prediction.nominal_centres([turn, back])
+    # (0.28 s after the turn it moves at 2.3 m/s: 10 cm is 40 ms of timing.)
+    for t, g, within in zip((turn, back), guess, (0.05, 0.1)):
+        assert np.linalg.norm(g - HARMONIC.sample(t).position) < within
+    # The trend, the guess before the analog, runs on through where the swing turns.
+    lead = np.array([turn, back]) - prediction.made_at_s
+    assert np.all(prediction.trend.centres(lead)[:, 0] < 0.2)
+    without = dataclasses.replace(prediction, analog=None).nominal_centres([turn])[0]
+    assert np.linalg.norm(without - HARMONIC.sample(turn).position) > 0.3
+
+
+def test_a_motion_that_never_was_where_it_is_now_has_no_analog(estimator):
+    line = ConstantVelocity([1.2, 0.3, 0.5], [-0.4, 0.1, 0.0])
+    prediction = estimator.predict(0, _feed(estimator, line, 0.0, 4.0))
+    assert prediction.analog is None
+    np.testing.assert_allclose(prediction.nominal_centres([5.0]), prediction.centres_and_radii([5.0])[0])
+
+
+def test_a_still_obstacle_has_no_analog_its_past_does_not_say_when_it_moves(estimator):
+    # At rest where it rested before (a stop-and-go track): still, so no analog.
+    track = WaypointMotion([[0.9, 0.0, 0.5], [0.9, 0.0, 0.5], [0.5, 0.0, 0.5], [0.9, 0.0, 0.5], [0.9, 0.0, 0.5]],
+                           [0.0, 1.0, 2.0, 3.0, 6.0], False, 0.0)
+    prediction = estimator.predict(0, _feed(estimator, track, 0.0, 5.0))
+    assert prediction.analog is None
+
+
+def test_analog_replays_from_the_match_once_its_history_runs_out():
+    from rmini_drake.predictive.prediction import Analog
+    times = np.linspace(0.0, 1.0, 11)
+    positions = np.stack([times, np.zeros(11), np.zeros(11)], axis=1)
+    analog = Analog(offset=np.array([0.0, 0.0, 0.5]), times=times, positions=positions)
+    np.testing.assert_allclose(analog.centres(np.array([0.25, 1.25]))[:, 0], [0.25, 0.25])
+    np.testing.assert_allclose(analog.centres(np.array([0.25]))[0, 2], 0.5)
