@@ -29,6 +29,7 @@ import numpy as np
 import yaml
 from battery_files import POSES, PREDICTIVE, dump, write_experiment
 
+from rmini_drake.errors import RminiUserError
 from rmini_drake.scenario.loader import build_planning_problem, load_scenario
 from rmini_drake.systems.collision_monitor import ObstacleDistances
 
@@ -104,7 +105,7 @@ def parked_clearances(scenario: dict) -> tuple[float, float, float] | None:
     try:
         loaded = load_scenario(f.name)
         problem = build_planning_problem(loaded, parallelism=False)
-    except Exception:  # noqa: BLE001 - any refusal by the loader rejects the draw
+    except RminiUserError:  # the loader refuses it (it appears inside the arm at the start)
         return None
     finally:
         os.unlink(f.name)

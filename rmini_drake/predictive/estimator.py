@@ -218,6 +218,17 @@ def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_
     return Trend(position, velocity, acceleration)
 
 
+def _grid_back_from(end: float, start: float) -> np.ndarray:
+    """The uniform GRID_S grid the history is compared on: from `end` (the newest sample) back
+    to no earlier than `start`, oldest first."""
+    return np.arange(end, start - 1e-9, -GRID_S)[::-1]
+
+
+def _resampled(grid: np.ndarray, times: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """The measured positions (n, 3), linearly interpolated onto grid."""
+    return np.stack([np.interp(grid, times, positions[:, k]) for k in range(3)], axis=1)
+
+
 def fit_analog(times: np.ndarray, positions: np.ndarray, t_now: float, position: np.ndarray,
                velocity: np.ndarray) -> Analog | None:
     """The past moment (ANALOG_* above) whose smoothed position and velocity are nearest the
@@ -226,11 +237,11 @@ def fit_analog(times: np.ndarray, positions: np.ndarray, t_now: float, position:
     speed = float(np.linalg.norm(velocity))
     if speed < ANALOG_MIN_SPEED_MPS or not len(times):
         return None
-    grid = np.arange(t_now, max(times[0], t_now - ANALOG_WINDOW_S) - 1e-9, -GRID_S)[::-1]
+    grid = _grid_back_from(t_now, max(times[0], t_now - ANALOG_WINDOW_S))
     lag = int(round(ANALOG_MIN_LAG_S / GRID_S))
     if len(grid) < lag + len(SAVITZKY_GOLAY_7):
         return None
-    X = _smoothed(np.stack([np.interp(grid, times, positions[:, k]) for k in range(3)], axis=1))
+    X = _smoothed(_resampled(grid, times, positions))
     V = np.gradient(X, GRID_S, axis=0)
     last = len(grid) - lag
     velocity_tolerance = ANALOG_VELOCITY_MPS + ANALOG_VELOCITY_FRACTION * speed
@@ -267,10 +278,10 @@ def fit_period(times: np.ndarray, positions: np.ndarray, noise_std_m: float) -> 
     """The shortest shift under which the history repeats itself, or None when it does not."""
     if len(times) < 4:
         return None
-    grid = np.arange(times[-1], times[0] - 1e-9, -GRID_S)[::-1]
+    grid = _grid_back_from(times[-1], times[0])
     if len(grid) < int((MIN_PERIOD_S + MIN_COMPARE_S) / GRID_S):
         return None
-    raw = np.stack([np.interp(grid, times, positions[:, k]) for k in range(3)], axis=1)
+    raw = _resampled(grid, times, positions)
     X = _smoothed(raw)
     # What smoothing takes off the motion's sharp turns repeats every period, so comparing
     # periods cannot see it: it is measured against the raw history (less the noise) instead.

@@ -823,7 +823,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 replaces = avoids > kept or (avoids == kept and (
                     o_level >= k_level + round(gain)
                     or (o_level == k_level and other[1] - keep_rank[1] >= settings.switch_near_mm_s)))
-                if keep_rank >= max(stop_rank, retreat_rank) or (reacting and not replaces):
+                if keep_rank >= other or (reacting and not replaces):
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
                     self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "

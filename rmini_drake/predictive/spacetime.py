@@ -316,9 +316,10 @@ class SpaceTimeChecker:
                       ceiling_m: float = 0.0, cache: dict | None = None) -> tuple[float, float]:
         """The best guess of what the motion meets, for ranking options none of which is
         predicted safe: the obstacles follow their best-guess centres (ScenePrediction's nominal
-        centres: the periodic replay, or the recent motion's trend; no uncertainty radius, no
-        margin). Returns (the time of the first sample up to until_s touching one, inf: none;
-        the least distance up to then where below ceiling_m, else ceiling_m). One walk: samples
+        centres: the periodic replay, the analog, the recent motion's trend, or the filter's
+        line; no uncertainty radius, no margin). Returns (the time of the first sample up to
+        until_s touching one, inf: none; the least distance up to then where below ceiling_m,
+        else ceiling_m). One walk: samples
         proved to keep ceiling_m are not measured, and it ends at the first contact.
         cache: as `intrusion`'s; only its samples measured at the same centres are reused, and it
         is not written to (its entries stay those of the occupancy's centres)."""
