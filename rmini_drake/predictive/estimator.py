@@ -512,6 +512,7 @@ class ObstacleEstimator(LeafSystem):
         self._count = obstacle_count
         self._measurements = self.DeclareAbstractInputPort("measurements",
                                                            AbstractValue.Make(MeasurementSet.empty(obstacle_count)))
+        self._last_prediction: tuple[tuple[Track, ...], ScenePrediction | None] = ((), None)
         tracks = _Tracks(tuple(Track() for _ in range(obstacle_count)))
         self._state = self.DeclareAbstractState(AbstractValue.Make(tracks))
         self.DeclareAbstractOutputPort("prediction",
@@ -532,5 +533,14 @@ class ObstacleEstimator(LeafSystem):
         state.get_mutable_abstract_state(self._state).set_value(_Tracks(tuple(tracks)))
 
     def _calc_prediction(self, context, output):
-        output.set_value(ScenePrediction(tuple(self._estimator.predict(k, track)
-                                               for k, track in enumerate(self.tracks(context)))))
+        # The state is rewritten at every update, which makes Drake recompute this output even
+        # when no measurement arrived (about 2 updates in 5 at 30 Hz measurements, 50 Hz updates).
+        # The prediction is a pure function of the (immutable) tracks: the last one is kept with
+        # the very Track objects it was made from and handed out again while they are the same,
+        # so consumers also see the same prediction object (the planner's re-check uses that).
+        tracks = self.tracks(context)
+        made_from, prediction = self._last_prediction
+        if len(made_from) != len(tracks) or any(a is not b for a, b in zip(made_from, tracks)):
+            prediction = ScenePrediction(tuple(self._estimator.predict(k, track) for k, track in enumerate(tracks)))
+            self._last_prediction = (tuple(tracks), prediction)
+        output.set_value(prediction)

@@ -121,6 +121,7 @@ class ModeMetrics:
     """Append-only record of the mode's work (what summary.json reports)."""
 
     recheck_walls: list = field(default_factory=list)
+    rechecks_reused: int = 0  # ticks whose re-check was already proved by the last one (same prediction)
     replan_walls: list = field(default_factory=list)
     reaction_walls: list = field(default_factory=list)  # the reactions among them
     events: list = field(default_factory=list)  # (t, kind, detail)
@@ -227,6 +228,8 @@ class PredictiveCyclePlanner(LeafSystem):
         self._region_cache: dict = {}
         self._recheck_command = None  # the command whose samples _recheck_motion holds (a cache)
         self._recheck_motion = None
+        # (command, prediction) whose re-check last found the rest of the command clear.
+        self._proved_clear = (None, None)
         self._recheck_cache: dict = {}
         # After "nothing is better than the current command", conflicts are not re-ranked for
         # keep_cooldown_s (a cache of a decision, not dynamics: it only saves compute).
@@ -351,6 +354,21 @@ class PredictiveCyclePlanner(LeafSystem):
         prediction with react_margin. The command is sampled once when committed, so successive
         ticks check the same joint samples and reuse their distances where the prediction
         moved too little to matter (the Lipschitz bound in SpaceTimeChecker)."""
+        # No new measurement since the last tick (the same prediction object) and the same
+        # command still moving: the last re-check proved every sample from its tick on clear,
+        # and what lies between samples with them (the between-samples allowance), so the
+        # rest of the command from t is clear too. (Parked after its end, the hold window
+        # slides with the clock: checked again.)
+        if self._proved_clear[0] is command and self._proved_clear[1] is prediction \
+                and t + 1e-9 < command.end_time:
+            self.metrics.rechecks_reused += 1
+            return None
+        conflict = self._check_rest(t, command, prediction)
+        self._proved_clear = (command, prediction) if conflict is None else (None, None)
+        return conflict
+
+    def _check_rest(self, t: float, command: JointCommandTrajectory, prediction):
+        """_recheck's space-time check itself (see there)."""
         settings = self._settings
         # (While the arm waits, one command is re-checked for many ticks, and the finer samples
         # around its parked end move with the clock: the cache is bounded.)

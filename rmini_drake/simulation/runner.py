@@ -64,6 +64,7 @@ class RunSummary:
     retreats: int = 0  # predictive mode: moves to a refuge pose
     stops: int = 0  # predictive mode: brakes to a stop that was predicted safe to stay at
     recheck_latency_p95_s: float | None = None  # predictive mode: one re-check of the committed command
+    rechecks_reused: int = 0  # predictive mode: ticks whose re-check the last one had proved (no new measurement)
     replan_latency_p95_s: float | None = None  # leg starts and reactions (paper mode: its leg planning)
     mode_compute_share: float | None = None  # the mode's wall time / simulated time
     perception_hold_s: float = 0.0  # predictive mode: time legs waited for fresh measurements (tracker)
@@ -253,7 +254,7 @@ def _mode_figures(sim: SimulationDiagram, context, planning_walls, run_s: float,
     metrics = getattr(sim.planner, "metrics", None)  # the predictive planner's record
     if metrics is not None:
         figures.update(replans=metrics.replans, retreats=metrics.retreats, stops=metrics.stops,
-                       recheck_latency_p95_s=_p95(metrics.recheck_walls),
+                       recheck_latency_p95_s=_p95(metrics.recheck_walls), rechecks_reused=metrics.rechecks_reused,
                        replan_latency_p95_s=_p95(metrics.replan_walls),
                        mode_compute_share=metrics.wall_total_s / run_s if run_s > 0 else None,
                        perception_hold_s=metrics.perception_hold_s, tracking_stops=metrics.tracking_stops)

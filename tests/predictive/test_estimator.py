@@ -450,6 +450,30 @@ def test_estimator_system_matches_the_track_estimator():
     np.testing.assert_allclose(dut.GetOutputPort("prediction").Eval(context).obstacles[0].position, track.x[:3])
 
 
+
+def test_estimator_system_hands_out_the_same_prediction_until_a_measurement_arrives():
+    """Updates without a new measurement rewrite the state; the prediction is not rebuilt
+    (the planner's re-check knows a prediction it has already checked by its identity)."""
+    motion = ConstantVelocity([0.5, -0.5, 0.5], [0.1, 0.0, 0.0])
+    times = _times(0.0, 7 / RATE_HZ)
+    measurements = _measurement_set(motion, times)
+    dut, context = _estimator_system(measurements, 0.35)
+    port = dut.GetOutputPort("prediction")
+    first = port.Eval(context)
+    simulator = Simulator(dut, context)
+    simulator.AdvanceTo(0.55)  # two more updates, nothing new
+    assert port.Eval(context) is first
+    later = times[-1] + 0.5
+    newer = MeasurementSet((measurements.per_obstacle[0]
+                            + (ObstacleMeasurement(0, later, later, motion.sample(later).position),),))
+    dut.GetInputPort("measurements").FixValue(context, AbstractValue.Make(newer))
+    simulator.AdvanceTo(0.75)
+    fresh = port.Eval(context)
+    assert fresh is not first and fresh.obstacles[0].made_at_s == pytest.approx(later)
+    # The same as a prediction made from the tracks afresh.
+    rebuilt = dut._estimator.predict(0, dut.tracks(context)[0])
+    np.testing.assert_array_equal(fresh.obstacles[0].position, rebuilt.position)
+
 # The trend (the best guess that ranks options when none is predicted safe)
 
 def test_trend_at_the_end_of_a_swing_says_the_obstacle_comes_back(estimator):

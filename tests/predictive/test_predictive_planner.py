@@ -167,6 +167,31 @@ def test_a_leg_keeps_clear_of_an_obstacle_predicted_to_stand_on_the_direct_path(
     assert checker.first_conflict(motion, blocker.capped(1.0), 0.0) is None
 
 
+
+def test_a_recheck_against_the_prediction_it_already_checked_is_not_repeated_while_the_command_moves(setting):
+    dut = _dut(setting)
+    far = _still([1.4, 0.9, 0.5])
+    simulator = _run(dut, far, 0.5)
+    command = dut.cycle_state(simulator.get_context()).command
+    checker, t = dut._checker, 0.5 * (command.start_time + command.end_time)
+    assert t > 0.5  # mid-leg
+    before = checker.queries
+    assert dut._recheck(t, command, far) is None
+    measured = checker.queries - before
+    reused = dut.metrics.rechecks_reused
+    assert dut._recheck(t + 0.02, command, far) is None  # no new measurement: proved by the last
+    assert checker.queries - before == measured and dut.metrics.rechecks_reused == reused + 1
+    # A new prediction (even one saying the same) is checked; so is a command parked at its end.
+    assert dut._recheck(t + 0.04, command, _still([1.4, 0.9, 0.5])) is None
+    assert checker.queries - before > measured
+    parked = command.end_time + 0.1
+    dut._recheck(parked, command, far)
+    dut._recheck(parked + 0.02, command, far)
+    assert dut.metrics.rechecks_reused == reused + 1
+    # A conflict is never carried over: an obstacle on the path is found by the next check.
+    blocker = _still(BLOCKER_AHEAD)
+    assert dut._recheck(command.start_time + 0.02, command, blocker) is not None
+
 def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_shape(setting):
     # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be
     # ~10 cm from where it stands. The route planned around its bare shape hugs it (and
