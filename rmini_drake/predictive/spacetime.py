@@ -125,12 +125,21 @@ class SpaceTimeChecker:
         if margin_m.ndim == 1:
             margin_m = margin_m[:, None]
         bare = radii + margin_m
+        # (Written out with slices: np.vstack / np.nan_to_num / np.linalg.norm cost more than
+        # the arithmetic on these short arrays, and this runs for every check.)
         step = np.zeros((n, m))
+        previous = np.zeros((n, m))  # the step into each sample (none into the first)
         if n > 1:
-            step[:-1] = motion.arm_step_m[:, None] + np.linalg.norm(np.diff(np.nan_to_num(centres), axis=0), axis=2)
-        allowance = 0.5 * np.maximum(step, np.vstack([np.zeros((1, m)), step[:-1]]))
-        later, earlier = np.vstack([radii[1:], radii[-1:]]), np.vstack([radii[:1], radii[:-1]])
-        neighbour = np.maximum(radii, np.maximum(later, earlier))
+            travel = centres[1:] - centres[:-1]  # NaN for an obstacle not seen (no travel)
+            travel = np.sqrt(np.add.reduce(travel * travel, axis=2))
+            travel[np.isnan(travel)] = 0.0
+            step[:-1] = motion.arm_step_m[:, None] + travel
+            previous[1:] = step[:-1]
+        allowance = 0.5 * np.maximum(step, previous)
+        neighbour = radii.copy()  # the largest radius of each sample and its neighbours
+        if n > 1:
+            np.maximum(neighbour[:-1], radii[1:], out=neighbour[:-1])
+            np.maximum(neighbour[1:], radii[:-1], out=neighbour[1:])
         return centres, neighbour + margin_m + allowance, bare
 
     @staticmethod
@@ -226,7 +235,8 @@ class SpaceTimeChecker:
         motion need no query of their own."""
         q_ref, c_ref, d_ref = reference
         arm = np.abs(qs - q_ref) @ self._bounds
-        bound = d_ref - arm[:, None] - np.linalg.norm(rows - c_ref, axis=2)  # NaN where either is unseen
+        moved = rows - c_ref
+        bound = d_ref - arm[:, None] - np.sqrt(np.add.reduce(moved * moved, axis=2))  # NaN where either is unseen
         return np.all(~seen | (bound >= needed), axis=1)
 
     def parked_clear_until(self, poses, t0: float, t1: float, prediction: ScenePrediction, margin_m: float, *,
