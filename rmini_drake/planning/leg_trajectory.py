@@ -3,9 +3,7 @@
 The waypoints are joined by a shape-preserving cubic spline (no overshoot between
 waypoints, zero velocity at both ends, so consecutive legs join without jumps) and
 time-parameterised with Drake's Toppra under the model's joint velocity and acceleration
-limits times the speed scaling (a two-waypoint leg, a straight segment, gets the exact
-trapezoidal profile of `straight_segments` instead: the same motion Toppra finds on its
-spline, without Toppra's 45-60 ms). The spline leaves the certified straight segments, so it
+limits times the speed scaling. The spline leaves the certified straight segments, so it
 is checked again against the same obstacle snapshot (consecutive samples no more than
 0.02 rad apart, each chord certified); if it fails, the leg falls back to the straight
 segments, each time-parameterised from rest to rest (slower, but exactly the verified path).
@@ -108,42 +106,6 @@ def _toppra(path, plant, velocity_limit, acceleration_limit):
     return PathParameterizedTrajectory(path, s)
 
 
-def straight_segments(waypoints, t0: float, velocity_limit, acceleration_limit) -> list[TimedSegment]:
-    """Rest-to-rest motion along straight joint-space segments, each with a synchronised
-    trapezoidal (or triangular) velocity profile within the limits: exact (the limits hold
-    at every instant, not only at grid points) and time-optimal for a straight segment, and
-    far cheaper than Toppra: for two-waypoint legs and the reactive motions (refuges,
-    replans) that need it at once."""
-    v_max, a_max = np.asarray(velocity_limit, dtype=float), np.asarray(acceleration_limit, dtype=float)
-    segments, t = [], t0
-    points = [np.asarray(q, dtype=float) for q in waypoints]
-    for a, b in zip(points[:-1], points[1:]):
-        delta = b - a
-        if np.max(np.abs(delta)) < 1e-9:
-            continue
-        # Path coordinate s in [0, 1]: s-velocity and s-acceleration bounded by every joint.
-        sv = float(np.min(v_max / np.maximum(np.abs(delta), 1e-12)))
-        sa = float(np.min(a_max / np.maximum(np.abs(delta), 1e-12)))
-        t_acc = sv / sa
-        if sa * t_acc ** 2 >= 1.0:  # triangular: never reaches the velocity limit
-            t_acc = float(np.sqrt(1.0 / sa))
-            sv = sa * t_acc
-            t_cruise = 0.0
-        else:
-            t_cruise = (1.0 - sa * t_acc ** 2) / sv
-        s1 = 0.5 * sa * t_acc ** 2
-        breaks = [0.0, t_acc, t_acc + t_cruise, 2 * t_acc + t_cruise] if t_cruise > 1e-9 else [0.0, t_acc, 2 * t_acc]
-        s_values = [0.0, s1, 1.0 - s1, 1.0] if t_cruise > 1e-9 else [0.0, 0.5, 1.0]
-        s_rates = [0.0, sv, sv, 0.0] if t_cruise > 1e-9 else [0.0, sv, 0.0]
-        samples = np.column_stack([a + s * delta for s in s_values])
-        rates = np.column_stack([r * delta for r in s_rates])
-        # Cubic Hermite pieces through these knots reproduce the quadratic/linear pieces exactly.
-        path = PiecewisePolynomial.CubicHermite(breaks, samples, rates)
-        segments.append(TimedSegment(t, t + breaks[-1], path, b))
-        t += breaks[-1]
-    return segments or [TimedSegment(t0, t0, None, points[-1])]
-
-
 def _spline(waypoints: np.ndarray):
     lengths = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
     breaks = np.concatenate([[0.0], np.cumsum(np.maximum(lengths, 1e-9))])
@@ -170,13 +132,8 @@ def time_leg(waypoints: np.ndarray, t0: float, *, plant, velocity_limit: np.ndar
     waypoints = np.asarray(waypoints, dtype=float)
     if len(waypoints) < 2 or np.allclose(waypoints[0], waypoints[-1]) and len(waypoints) == 2:
         return LegTiming([TimedSegment(t0, t0, None, waypoints[-1])], 0.0, False)
-    if len(waypoints) == 2:
-        # A straight segment: the spline would be the same line, and Toppra's answer on it the
-        # same bang-coast-bang profile at 90 % of the acceleration, in 45-60 ms instead of 0.1 ms.
-        segments = straight_segments(waypoints, t0, velocity_limit, acceleration_limit)
-        return LegTiming(segments, segments[-1].t1 - t0, False)
     path = _spline(waypoints)
-    if _spline_is_free(world, path, obstacles):
+    if len(waypoints) == 2 or _spline_is_free(world, path, obstacles):
         timed = _toppra(path, plant, velocity_limit, acceleration_limit)
         if timed is not None:
             return LegTiming([TimedSegment(t0, t0 + timed.end_time(), timed, waypoints[-1])], timed.end_time(), True)

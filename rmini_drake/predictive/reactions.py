@@ -13,9 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
-from rmini_drake.planning.leg_trajectory import TimedSegment, straight_segments
-
-__all__ = ["Brake", "brake", "refuge_candidates", "straight_segments"]  # straight_segments: the leg timing's
+from rmini_drake.planning.leg_trajectory import TimedSegment
 
 
 @dataclass(frozen=True)
@@ -48,3 +46,37 @@ def refuge_candidates(world, lower, upper, named: list, *, count: int, seed: int
         if world.config_free(q):
             refuges.append(q)
     return refuges
+
+
+def straight_segments(waypoints, t0: float, velocity_limit, acceleration_limit) -> list[TimedSegment]:
+    """Rest-to-rest motion along straight joint-space segments, each with a synchronised
+    trapezoidal (or triangular) velocity profile within the limits: exact, and far cheaper
+    than Toppra for the short reactive motions (refuges, replans) that need it at once."""
+    v_max, a_max = np.asarray(velocity_limit, dtype=float), np.asarray(acceleration_limit, dtype=float)
+    segments, t = [], t0
+    points = [np.asarray(q, dtype=float) for q in waypoints]
+    for a, b in zip(points[:-1], points[1:]):
+        delta = b - a
+        if np.max(np.abs(delta)) < 1e-9:
+            continue
+        # Path coordinate s in [0, 1]: s-velocity and s-acceleration bounded by every joint.
+        sv = float(np.min(v_max / np.maximum(np.abs(delta), 1e-12)))
+        sa = float(np.min(a_max / np.maximum(np.abs(delta), 1e-12)))
+        t_acc = sv / sa
+        if sa * t_acc ** 2 >= 1.0:  # triangular: never reaches the velocity limit
+            t_acc = float(np.sqrt(1.0 / sa))
+            sv = sa * t_acc
+            t_cruise = 0.0
+        else:
+            t_cruise = (1.0 - sa * t_acc ** 2) / sv
+        s1 = 0.5 * sa * t_acc ** 2
+        breaks = [0.0, t_acc, t_acc + t_cruise, 2 * t_acc + t_cruise] if t_cruise > 1e-9 else [0.0, t_acc, 2 * t_acc]
+        s_values = [0.0, s1, 1.0 - s1, 1.0] if t_cruise > 1e-9 else [0.0, 0.5, 1.0]
+        s_rates = [0.0, sv, sv, 0.0] if t_cruise > 1e-9 else [0.0, sv, 0.0]
+        samples = np.column_stack([a + s * delta for s in s_values])
+        rates = np.column_stack([r * delta for r in s_rates])
+        # Cubic Hermite pieces through these knots reproduce the quadratic/linear pieces exactly.
+        path = PiecewisePolynomial.CubicHermite(breaks, samples, rates)
+        segments.append(TimedSegment(t, t + breaks[-1], path, b))
+        t += breaks[-1]
+    return segments or [TimedSegment(t0, t0, None, points[-1])]

@@ -64,25 +64,3 @@ def test_hold_then_leg_command_holds_until_the_leg_starts():
     command = JointCommandTrajectory([TimedSegment(0.0, 1.0, None, q0)])
     assert np.allclose(command.value(0.5), q0) and np.allclose(command.velocity(0.5), 0)
     assert np.allclose(JointCommandTrajectory.hold(q1, 3.0).value(100.0), q1)
-
-
-def test_two_waypoint_leg_is_the_exact_straight_profile_and_no_slower_than_toppra(world, kinematics, description):
-    """A straight leg is timed with the exact trapezoid (no Toppra): on the line between the
-    waypoints, within the limits at every instant, at rest at both ends, and no slower than
-    Toppra's timing of the same line (its spline, 90 % of the acceleration)."""
-    from rmini_drake.planning.leg_trajectory import _spline, _toppra
-    waypoints = np.array([[0.5, 1.9, 2.9, 1.3, 3.6, -1.3], [-0.5, 2.0, 2.8, 1.6, 2.6, -1.7]])
-    for scale in (1.0, 0.5, 0.1):
-        vmax, amax = description.velocity_limits * scale, description.acceleration_limits * scale
-        timing = time_leg(waypoints, 1.0, plant=kinematics.plant, velocity_limit=vmax, acceleration_limit=amax,
-                          world=world)
-        command = JointCommandTrajectory(timing.trajectory)
-        ts = np.linspace(command.start_time, command.end_time, 2000)
-        positions = np.array([command.value(t) for t in ts])
-        share = (positions - waypoints[0]) / (waypoints[1] - waypoints[0])
-        assert np.allclose(share, share[:, :1], atol=1e-9)  # every joint the same share: the straight line
-        assert np.all(np.abs([command.velocity(t) for t in ts]) <= vmax * (1 + 1e-9))
-        assert np.all(np.abs(_accelerations(timing)) <= amax * (1 + 1e-9))
-        assert np.allclose(command.value(command.end_time), waypoints[1]) and np.allclose(command.velocity(1.0), 0)
-        toppra = _toppra(_spline(waypoints), kinematics.plant, vmax, amax)
-        assert timing.duration_s < toppra.end_time() - 0.02  # the full acceleration limit, exactly
