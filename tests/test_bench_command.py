@@ -110,3 +110,19 @@ def test_reaction_ab_replays_every_reaction_of_a_run_with_both_rankings():
     # 2 s run with measured latency does not fix (the planner's own test constructs one).
     assert coarse["total_queries"] <= full["total_queries"]
     assert 0 < coarse["total_s"] and 0 < full["total_s"] and len(out["variants"]) == 3
+
+
+def test_check_cost_measures_both_certificates_and_they_agree():
+    from rmini_drake.benchmarks.check_cost import ClearanceCertifier, run
+    out = run(str(SCENARIO), queries=2, seed=7, random_configurations=40)
+    assert out["solved"] == 2 and out["clearance_ball_certificate"]["paths_certified"] == 2
+    assert out["sampled_certificate"]["median_samples"] > 0 and out["check_along_paths_us"] > 0
+    # An edge straight through the wall is refused by both certificates.
+    from rmini_drake.scenario.loader import build_planning_problem, load_scenario
+    problem = build_planning_problem(load_scenario(SCENARIO), parallelism=False)
+    world, start, goal = problem.world, problem.start_q, problem.goal_q
+    assert not world.edge_free(start, goal)
+    assert not ClearanceCertifier(world).edge_free(start, goal)
+    # A short free step is certified by both.
+    step = start + 0.05
+    assert world.edge_free(start, step) and ClearanceCertifier(world).edge_free(start, step)

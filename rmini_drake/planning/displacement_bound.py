@@ -28,16 +28,23 @@ def _shape_extent(shape: Shape) -> float:
     return float(np.linalg.norm(shape.xyz)) + half_diagonal
 
 
-def joint_displacement_bounds(description: RobotDescription) -> np.ndarray:
-    """r_k (m per rad) for the six joints."""
+def link_displacement_bounds(description: RobotDescription) -> np.ndarray:
+    """R[k, l] (m per rad): how far any point of link l + 1 can be from the axis of joint
+    k + 1 (zero where the joint does not move the link, l < k). A straight joint motion dq
+    moves every point of link l + 1 by at most sum_k R[k, l] |dq_k|."""
     links = description.links[1:]  # link k is moved by joints 1..k
     extents = [max(_shape_extent(s) for s in link.shapes) for link in links]
     offsets = [math.hypot(row.a, row.d) for row in description.dh]  # frame k in frame k-1
-    bounds = np.zeros(len(links))
+    bounds = np.zeros((len(links), len(links)))
     for k in range(len(links)):
         reach = 0.0
         for link in range(k, len(links)):
             if link > k:
                 reach += offsets[link]
-            bounds[k] = max(bounds[k], reach + extents[link])
+            bounds[k, link] = reach + extents[link]
     return bounds
+
+
+def joint_displacement_bounds(description: RobotDescription) -> np.ndarray:
+    """r_k (m per rad) for the six joints: the largest over the links each moves."""
+    return link_displacement_bounds(description).max(axis=1)
