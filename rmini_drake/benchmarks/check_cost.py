@@ -67,13 +67,11 @@ class ClearanceCertifier:
                 la, lb = link_of[a], link_of[b]
                 if la < 0 and lb < 0:
                     continue
-                if min(la, lb) < 0:  # arm link against the environment: its own motion
-                    link = max(la, lb)
-                    joints = range(1, link + 1)
-                else:  # two links: only the joints between them move one relative to the other
-                    link = max(la, lb)
-                    joints = range(min(la, lb) + 1, link + 1)
-                for k in joints:
+                link = max(la, lb)
+                # Against the environment an arm link's own motion counts (joints 1..link); between
+                # two links only the joints between them move one relative to the other.
+                first = 1 if min(la, lb) < 0 else min(la, lb) + 1
+                for k in range(first, link + 1):
                     pair[a, b, k - 1] = bounds[k - 1, link - 1]
         self._pairs, self._bodies = pair.reshape(n * n, 6), n
 
@@ -133,8 +131,9 @@ def run(scenario_path: str, planner: str = "RRTConnect", queries: int = 20, seed
     lower = world.plant.GetPositionLowerLimits()[world.arm_indices]
     upper = world.plant.GetPositionUpperLimits()[world.arm_indices]
     random = [world.full_configuration(rng.uniform(lower, upper)) for _ in range(random_configurations)]
-    free = [q for q in random if checker.CheckConfigCollisionFree(q)]
-    colliding = [q for q in random if not checker.CheckConfigCollisionFree(q)]
+    verdicts = checker.CheckConfigsCollisionFree(random, parallelize=False)
+    free = [q for q, ok in zip(random, verdicts) if ok]
+    colliding = [q for q, ok in zip(random, verdicts) if not ok]
     port, context = world.plant.get_geometry_query_input_port(), checker.plant_context()
 
     def positions_only(q):
