@@ -14,6 +14,7 @@ ROWS = [  # (label, summary key, format)
     ("collided", "collided", "{}"),
     ("first contact at (s)", "time_to_first_collision_s", "{:.2f}"),
     ("why", "collision_cause", "{}"),
+    ("warning (s)", "collision_warning_s", "{:.2f}"),  # since the obstacle appeared or last turned
     ("min clearance (m)", "min_clearance_m", "{:.3f}"),
     ("time below 2 cm (s)", "time_below_2cm_s", "{:.2f}"),
     ("legs completed", "legs_completed", "{}"),

@@ -42,6 +42,11 @@ class HarmonicMotion:
     def max_speed(self) -> float:
         return self.amplitude * self.omega
 
+    def last_sudden_change(self, t: float) -> float | None:
+        """The latest time <= t at which the motion changed in a way no measurement before it
+        could show: for a harmonic, its appearance (None: not there yet)."""
+        return self.appear_time if t >= self.appear_time else None
+
 
 class WaypointMotion:
     """Piecewise-linear through points at times (from appearance), optionally looping."""
@@ -70,3 +75,28 @@ class WaypointMotion:
 
     def max_speed(self) -> float:
         return float(np.max(np.linalg.norm(np.diff(self.points, axis=0), axis=1) / np.diff(self.times)))
+
+    def last_sudden_change(self, t: float) -> float | None:
+        """The latest time <= t at which the motion changed in a way no measurement before it
+        could show: its appearance, or a corner (a waypoint where the velocity jumps: a turn, a
+        stop, a start; for a loop also the wrap to the first point). None: not there yet."""
+        tau = t - self.appear_time
+        if tau < 0:
+            return None
+        velocities = np.diff(self.points, axis=0) / np.diff(self.times)[:, None]
+        jumps = ~np.all(np.isclose(velocities[1:], velocities[:-1], atol=1e-9), axis=1)
+        corners = list(self.times[1:-1][jumps])
+        ends_moving = not np.allclose(velocities[-1], 0.0, atol=1e-9)
+        if not self.loop or self.times[-1] <= 0:
+            corners += [self.times[-1]] if ends_moving else []  # it stops at the last point
+            earlier = [c for c in corners if c <= tau]
+            return self.appear_time + (max(earlier) if earlier else 0.0)
+        period = float(self.times[-1])
+        cycle = math.floor(tau / period)
+        earlier = [c for c in corners if c <= tau - cycle * period]
+        if earlier:
+            return self.appear_time + cycle * period + max(earlier)
+        wraps = not np.allclose(velocities[-1], velocities[0], atol=1e-9)
+        if cycle == 0 or wraps or not corners:
+            return self.appear_time + cycle * period
+        return self.appear_time + (cycle - 1) * period + max(corners)

@@ -130,8 +130,10 @@ def _row_figures(row: dict) -> dict:
     legs = [r.get("legs_per_minute") or (60.0 * r["legs_completed"] / r["duration_run_s"]
                                          if r["duration_run_s"] else 0.0) for r in runs]
     clearances = [r["min_clearance_m"] for r in runs if r["min_clearance_m"] is not None]
+    warnings = [r["collision_warning_s"] for r in runs if r["collided"] and r.get("collision_warning_s") is not None]
     return {"runs": len(runs), "collided": sum(r["collided"] for r in runs),
             "median_ttc": float(np.median(times)) if times else None,
+            "least_warning": float(np.min(warnings)) if warnings else None,
             "legs_per_minute": float(np.mean(legs)) if legs else 0.0,
             "min_clearance": float(np.min(clearances)) if clearances else None}
 
@@ -141,17 +143,21 @@ def format_comparison(report: dict, spec: ExperimentSpec) -> str:
     figures = {row["label"]: _row_figures(row) for row in report["rows"]}
     baselines = {row.label: row.baseline for row in spec.rows}
     lines = [f"# {report['name']}: collisions and cycle rate per row", "",
-             "| row | runs | collided | median time to first collision (s) | legs/min | vs baseline | "
-             "min clearance (m) |", "|---|---|---|---|---|---|---|"]
+             "| row | runs | collided | median time to first collision (s) | least warning at contact (s) | "
+             "legs/min | vs baseline | min clearance (m) |", "|---|---|---|---|---|---|---|---|"]
     for label, f in figures.items():
         base = figures.get(baselines.get(label) or "")
         ratio = f"{f['legs_per_minute'] / base['legs_per_minute']:.0%} of {baselines[label]}" \
             if base and base["legs_per_minute"] > 0 else "-"
         ttc = "NC" if f["median_ttc"] is None else f"{f['median_ttc']:.1f}"
         clearance = "-" if f["min_clearance"] is None else f"{f['min_clearance']:.3f}"
-        lines.append(f"| {label} | {f['runs']} | {f['collided']} | {ttc} | {f['legs_per_minute']:.1f} | {ratio} | "
-                     f"{clearance} |")
+        warning = "-" if f["least_warning"] is None else f"{f['least_warning']:.2f}"
+        lines.append(f"| {label} | {f['runs']} | {f['collided']} | {ttc} | {warning} | {f['legs_per_minute']:.1f} | "
+                     f"{ratio} | {clearance} |")
     lines += ["", f"{report['iterations']} seeds per row from {report['first_seed']}; NC = no collision. "
+              "Warning: from the obstacle's last change no measurement could foresee (its appearance, a corner "
+              "of its waypoint track) to the contact; this arm's tool needs ~0.26 s to move 10 cm from rest, and a "
+              "turn takes ~0.1 s to show in 30 Hz measurements 30 ms late. "
               f"Wall time {report['wall_time_s']:.0f} s."]
     return "\n".join(lines) + "\n"
 

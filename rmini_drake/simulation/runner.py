@@ -69,10 +69,18 @@ class RunSummary:
     mode_compute_share: float | None = None  # the mode's wall time / simulated time
     perception_hold_s: float = 0.0  # predictive mode: time legs waited for fresh measurements (tracker)
     tracking_stops: int = 0  # predictive mode: holds where the arm was, when it fell behind the command
+    # The contact's warning: seconds from the obstacle's last change no measurement could foresee
+    # (its appearance, a corner of its waypoint track) to the contact (None: no contact, or not
+    # with a scripted moving obstacle). This arm's tool needs ~0.26 s to move 10 cm from rest
+    # (~3 m/s^2 at the joints' acceleration limits), and a turn takes ~0.1 s to show in 30 Hz
+    # measurements delivered 30 ms late: a contact with less warning than that cannot be evaded.
+    collision_warning_s: float | None = None
 
     def paragraph(self) -> str:
+        warning = "" if self.collision_warning_s is None else \
+            f"; {self.collision_warning_s:.2f} s after it appeared or last turned"
         outcome = (f"collided with {self.first_collision_with} at t = {self.time_to_first_collision_s:.2f} s "
-                   f"({self.collision_cause})"
+                   f"({self.collision_cause}{warning})"
                    if self.collided else f"did not collide in {self.duration_run_s:.0f} s")
         clearance = (f"minimum clearance {self.min_clearance_m:.3f} m" if np.isfinite(self.min_clearance_m)
                      else "no obstacle was present")
@@ -208,6 +216,7 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
                                 distances=sim.monitor.distances.by_name,
                                 commanded_moving=not np.allclose(_logged_at(sim, context, "command", contact_time),
                                                                  _logged_at(sim, context, "command", before)))
+    warning = _contact_warning(scenario.moving_obstacles, contact_time, contact_with)
     summary = RunSummary(
         scenario=spec.name, seed=seed, mode=spec.planning.mode, speed_scaling=spec.speed_scaling,
         planner=_planner_name(spec),
@@ -221,8 +230,19 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
         wall_time_s=0.0, real_time_factor=0.0,
         wall_time_breakdown_s={"setup": built.setup_s, "simulate": ran.simulate_s,
                                "of_which_planning": float(sum(planning_walls))},
+        collision_warning_s=warning,
         **_mode_figures(sim, context, planning_walls, float(run_s), planner_state.legs_completed))
     return summary, planner_state
+
+
+def _contact_warning(moving_obstacles, contact_time: float | None, contact_with: str | None) -> float | None:
+    """Seconds from the contacted obstacle's last unforeseeable change to the contact (None: no
+    contact, or not with a scripted moving obstacle)."""
+    for obstacle in moving_obstacles:
+        if contact_time is not None and obstacle.name == contact_with:
+            change = obstacle.motion.last_sudden_change(contact_time)
+            return None if change is None else float(contact_time - change)
+    return None
 
 
 def _planner_name(spec) -> str:

@@ -55,3 +55,22 @@ def test_experiment_with_a_bad_scenario_fails_before_running(tmp_path):
     experiment.write_text("name: bad\nrows:\n  - label: x\n    scenario: missing.yaml\n")
     result = run_rmini("experiment", experiment, "--output", tmp_path / "out")
     assert result.returncode == 2 and "missing.yaml" in result.stderr and "file not found" in result.stderr
+
+
+def test_comparison_table_gives_each_rows_least_warning_at_contact():
+    from rmini_drake.scenario.schema import ExperimentRow, ExperimentSpec
+    from rmini_drake.simulation.experiment import format_comparison
+
+    def run(collided, warning=None):
+        return {"collided": collided, "time_to_first_collision_s": 7.0 if collided else None,
+                "legs_per_minute": 10.0, "legs_completed": 5, "duration_run_s": 30.0, "min_clearance_m": 0.01,
+                "collision_warning_s": warning}
+    report = {"name": "x", "iterations": 3, "first_seed": 1, "wall_time_s": 1.0, "rows": [
+        {"label": "hit", "runs": [run(True, 0.84), run(False), run(True, 0.05)]},
+        {"label": "clear", "runs": [run(False), run(False), run(False)]}]}
+    spec = ExperimentSpec(name="x", rows=[ExperimentRow(label="hit", baseline="clear"), ExperimentRow(label="clear")])
+    lines = format_comparison(report, spec).splitlines()
+    assert "least warning at contact (s)" in lines[2]
+    hit = next(line for line in lines if line.startswith("| hit |"))
+    clear = next(line for line in lines if line.startswith("| clear |"))
+    assert hit.split("|")[5].strip() == "0.05" and clear.split("|")[5].strip() == "-"

@@ -42,6 +42,8 @@ def test_paper_mode_collides_with_the_moving_cylinder(short_run):
     assert 5.0 < summary["time_to_first_collision_s"] < 8.0
     assert summary["duration_run_s"] == summary["time_to_first_collision_s"]  # stopped at first contact
     assert summary["min_clearance_m"] < 0
+    # A harmonic's only unforeseeable change is its appearance (5 s): the warning counts from there.
+    assert summary["collision_warning_s"] == pytest.approx(summary["time_to_first_collision_s"] - 5.0)
 
 
 def test_each_plan_takes_effect_after_its_latency_and_legs_chain(short_run):
