@@ -93,9 +93,18 @@ SMOOTH_SETTLE_SAMPLES = 10
 # given at least TREND_MIN_SAMPLES spanning TREND_MIN_SPAN_S, and used only when its acceleration
 # is TREND_SIGNIFICANCE standard errors from zero (5 mm noise, 24 samples over 0.8 s: ~0.1 m/s^2).
 TREND_WINDOW_S = 0.8
+TREND_WINDOWS_S = (TREND_WINDOW_S, 0.6, 0.45)  # the longest whose parabola foresees the newest samples
 TREND_MIN_SAMPLES = 8
 TREND_MIN_SPAN_S = 0.4
 TREND_SIGNIFICANCE = 3.0
+# The parabola must foresee the measurements of the last TREND_HOLDOUT_S from the ones before
+# them to within TREND_FORECAST_TOLERANCE_M (+ their mean's noise): a corner of 1.5 m/s leaves it
+# by ~5 cm 0.07 s later. Harmonics, 5 mm noise at 30 Hz, first period: the trend is kept at 89 %
+# of samples for 0.2 m at 0.6 Hz, 86 % for 0.36 m at 0.46 Hz (95-96 % without the test), half
+# for the violent 0.75 m at 0.6 Hz and 0.2 m at 1.07 Hz (98 %), where a parabola is > 2 cm off
+# within 0.1 s and so no guess for the next second either.
+TREND_HOLDOUT_S = 0.1
+TREND_FORECAST_TOLERANCE_M = 0.02
 # The analog (the best guess from what followed a past state like the present one): searched
 # for over the last ANALOG_WINDOW_S, at least ANALOG_MIN_LAG_S back (what is just behind the
 # present is the present); a match is within ANALOG_POSITION_M of the present position and
@@ -201,12 +210,24 @@ def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_
     """Least-squares position, velocity and acceleration at t_now from the measurements of the
     last TREND_WINDOW_S, the acceleration capped at the obstacle's learnt bound. None when there
     are too few, or when the acceleration is not significant against the sensor noise: the
-    filter's constant-velocity line is the better guess then (its velocity averages more)."""
-    recent = times > t_now - TREND_WINDOW_S
-    tau = times[recent] - t_now
-    if len(tau) < TREND_MIN_SAMPLES or tau[-1] - tau[0] < TREND_MIN_SPAN_S:
+    filter's constant-velocity line is the better guess then (its velocity averages more).
+
+    None too when the parabola does not foresee the newest measurements: fitted without those
+    of the last TREND_HOLDOUT_S, it must predict them to within TREND_FORECAST_TOLERANCE_M (plus
+    the noise of their mean). A window straddling a sudden turn (a waypoint corner) fails: its
+    parabola extrapolates the motion from before the turn (a sphere that had turned down onto a
+    parked arm was guessed to fly on past it for 0.2 s, and the arm stayed until too late),
+    while a smooth motion's parabola is off a few millimetres over that span."""
+    for window in TREND_WINDOWS_S:
+        recent = times > t_now - window
+        tau = times[recent] - t_now
+        if len(tau) < TREND_MIN_SAMPLES or tau[-1] - tau[0] < TREND_MIN_SPAN_S:
+            return None
+        A = np.stack([np.ones_like(tau), tau, 0.5 * tau ** 2], axis=1)
+        if _foresees_newest(tau, A, positions[recent], noise_std_m):
+            break
+    else:
         return None
-    A = np.stack([np.ones_like(tau), tau, 0.5 * tau ** 2], axis=1)
     coefficients = np.linalg.lstsq(A, positions[recent], rcond=None)[0]
     position, velocity, acceleration = coefficients
     accel_std = max(noise_std_m, 1e-3) * np.sqrt(np.linalg.inv(A.T @ A)[2, 2])
@@ -216,6 +237,18 @@ def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_
     if norm > accel_bound_mps2:
         acceleration = acceleration * (accel_bound_mps2 / norm)
     return Trend(position, velocity, acceleration)
+
+
+def _foresees_newest(tau, A, positions, noise_std_m) -> bool:
+    """Whether the parabola fitted without the measurements of the last TREND_HOLDOUT_S predicts
+    their mean to within TREND_FORECAST_TOLERANCE_M plus that mean's noise (true when too few to say)."""
+    held_out = tau > -TREND_HOLDOUT_S
+    k = int(np.count_nonzero(held_out))
+    if k < 2 or len(tau) - k < TREND_MIN_SAMPLES:
+        return True
+    early = np.linalg.lstsq(A[~held_out], positions[~held_out], rcond=None)[0]
+    miss = np.mean(positions[held_out] - A[held_out] @ early, axis=0)
+    return bool(np.linalg.norm(miss) <= TREND_FORECAST_TOLERANCE_M + 3.0 * noise_std_m * np.sqrt(3.0 / k))
 
 
 def _grid_back_from(end: float, start: float) -> np.ndarray:

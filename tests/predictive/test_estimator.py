@@ -490,6 +490,10 @@ def test_trend_at_the_end_of_a_swing_says_the_obstacle_comes_back(estimator):
     assert np.linalg.norm(straight_on - truth) > 0.3  # the constant-velocity line stays at the end
 
 
+def _filter_line(prediction, t):
+    return prediction.position + (t - prediction.made_at_s) * prediction.velocity
+
+
 def test_a_noisy_straight_line_has_no_trend_its_best_guess_is_the_filter_line(estimator):
     line = ConstantVelocity([1.2, 0.3, 0.5], [-0.4, 0.1, 0.0])
     track = _feed(estimator, line, 0.0, 2.0)
@@ -503,6 +507,46 @@ def test_trend_needs_enough_measurements(estimator):
     prediction = estimator.predict(0, track)
     assert prediction.trend is None
     np.testing.assert_allclose(prediction.nominal_centres([1.0]), prediction.centres_and_radii([1.0])[0])
+
+
+def test_a_parabola_through_a_corner_is_no_trend_the_filter_line_follows_the_turn(monkeypatch):
+    # A sphere flying at 1 m/s turns sharply down (the r3_02 motion that hit a parked arm): 0.13 s
+    # after the corner a parabola through the last 0.8 s still flies on the old way; it does not
+    # foresee the newest measurements, so there is no trend: the manoeuvre filter's line, which
+    # follows the turn, is the guess.
+    from rmini_drake.predictive import estimator as estimator_module
+    corner = WaypointMotion([[1.0, 0.24, 0.69], [0.54, 0.42, 0.80], [0.46, 0.26, 0.39]], [0.0, 0.47, 0.96],
+                            False, 0.0)
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+    track = _feed(estimator, corner, 0.0, 0.6)
+    prediction = estimator.predict(0, track)
+    assert prediction.trend is None
+    later = track.t + 0.2
+    truth = corner.sample(later).position
+    guess = _filter_line(prediction, later)
+    # Without the forecast test the parabola is the guess, and it is far off.
+    monkeypatch.setattr(estimator_module, "TREND_FORECAST_TOLERANCE_M", np.inf)
+    through = estimator_module.fit_trend(track.history_t, track.history_z, track.t, NOISE_M, np.inf)
+    assert through is not None
+    parabola = through.centres(np.array([later - track.t]))[0]
+    assert np.linalg.norm(guess - truth) < 0.06
+    assert np.linalg.norm(parabola - truth) > 2.0 * np.linalg.norm(guess - truth)
+
+
+@pytest.mark.parametrize("amplitude_m, frequency_hz", [(0.55, 0.2), (0.2, 0.6), (0.36, 0.46)])
+def test_a_smooth_swing_keeps_its_trend_through_the_forecast_test(amplitude_m, frequency_hz):
+    # The test that drops a parabola through a corner keeps most of a smooth swing's.
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+    swing = HarmonicMotion([0.6, 0.0, 0.45], [0, 1, 0], amplitude_m, frequency_hz, 0.0, appear_time_s=0.0)
+    track, kept, total = Track(), 0, 0
+    times = _times(0.0, 1.0 / frequency_hz)
+    for t, z in zip(times, _measure(swing, times)):
+        track = estimator.ingest(track, t, z)
+        if t >= 1.0:
+            prediction = estimator.predict(0, track)
+            total += 1
+            kept += prediction.trend is not None
+    assert kept >= 0.8 * total
 
 
 def test_a_learnt_period_replaces_the_trend_as_the_best_guess(estimator, harmonic_track):
