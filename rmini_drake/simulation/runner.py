@@ -238,8 +238,10 @@ def summarise(built: _Built, ran: _Ran, *, seed: int) -> tuple[RunSummary, objec
 def _contact_warning(moving_obstacles, contact_time: float | None, contact_with: str | None) -> float | None:
     """Seconds from the contacted obstacle's last unforeseeable change to the contact (None: no
     contact, or not with a scripted moving obstacle)."""
+    if contact_time is None:
+        return None
     for obstacle in moving_obstacles:
-        if contact_time is not None and obstacle.name == contact_with:
+        if obstacle.name == contact_with:
             change = obstacle.motion.last_sudden_change(contact_time)
             return None if change is None else float(contact_time - change)
     return None

@@ -7,6 +7,7 @@ import pytest
 from pydrake.common.value import AbstractValue
 from pydrake.systems.analysis import Simulator
 
+from rmini_drake.predictive import estimator as estimator_module
 from rmini_drake.predictive.estimator import EstimatorSpec, ObstacleEstimator, Track, TrackEstimator, fit_period
 from rmini_drake.predictive.measurements import MeasurementSet, ObstacleMeasurement
 from rmini_drake.predictive.prediction import ScenePrediction, cubic_on_grid
@@ -514,7 +515,6 @@ def test_a_parabola_through_a_corner_is_no_trend_the_filter_line_follows_the_tur
     # after the corner a parabola through the last 0.8 s still flies on the old way; it does not
     # foresee the newest measurements, so there is no trend: the manoeuvre filter's line, which
     # follows the turn, is the guess.
-    from rmini_drake.predictive import estimator as estimator_module
     corner = WaypointMotion([[1.0, 0.24, 0.69], [0.54, 0.42, 0.80], [0.46, 0.26, 0.39]], [0.0, 0.47, 0.96],
                             False, 0.0)
     estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
