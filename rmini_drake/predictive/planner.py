@@ -841,12 +841,21 @@ class PredictiveCyclePlanner(LeafSystem):
                 replaces = avoids > kept or (avoids == kept and (
                     o_level >= k_level + round(gain)
                     or (o_level == k_level and other[1] - keep_rank[1] >= settings.switch_near_mm_s)))
-                if keep_rank >= other or (reacting and not replaces):
+                # An arm at rest, the obstacle's motion not known yet (surprised), and every option
+                # meeting its best guess: moving away only meets it elsewhere by the guess, and
+                # the figures that would rank the moves are intrusions into a prediction too wide
+                # to mean anything. The arm stays put (a cylinder's first swing in, guessed to run
+                # on through the start pose it turns 2 cm short of: the arm fled its safe parked
+                # pose in 5 of 6 runs of the demo, and was hit in 3 of 31 runs).
+                meets_anyway = surprised and at_rest and not (keep_rank[0][0] or other[0][0])
+                if keep_rank >= other or (reacting and not replaces) or meets_anyway:
                     self._quiet_until = t + settings.keep_cooldown_s
                     self.metrics.replan_walls.append(time.perf_counter() - began)
-                    self.metrics.events.append((t, "keep", "no predicted-safe reaction; the current command "
-                                                f"intrudes least ({-keep_rank[1]:.0f} mm s within urgent_s, "
-                                                f"{-keep_rank[2]:.0f} in all)"))
+                    why = ("the obstacle's motion is not known yet and every option meets its best guess: "
+                           "staying put") if meets_anyway and keep_rank < other else (
+                        f"the current command intrudes least ({-keep_rank[1]:.0f} mm s within urgent_s, "
+                        f"{-keep_rank[2]:.0f} in all)")
+                    self.metrics.events.append((t, "keep", f"no predicted-safe reaction; {why}"))
                     return None
                 if stop_rank >= retreat_rank:
                     kind = "unsafe_stop"

@@ -26,7 +26,7 @@ def setting():
     return scenario, problem
 
 
-def _dut(setting, *, with_region_planner=False, **settings):
+def _dut(setting, *, with_region_planner=False, fixed_latency_s=0.05, **settings):
     scenario, problem = setting
     description = problem.ik.kinematics.description
     refuges = refuge_candidates(problem.world, description.lower_limits, description.upper_limits,
@@ -37,7 +37,7 @@ def _dut(setting, *, with_region_planner=False, **settings):
         region_planner=region_planner(scenario, legs.planner.settings) if with_region_planner else None,
         targets=cycle_targets(scenario), q_initial=problem.start_q, obstacle_count=1,
         full_velocity_limit=description.velocity_limits, full_acceleration_limit=description.acceleration_limits,
-        refuges=refuges, latency_model="fixed", fixed_latency_s=0.05,
+        refuges=refuges, latency_model="fixed", fixed_latency_s=fixed_latency_s,
         settings=dataclasses.replace(predictive_settings(scenario.spec), **settings))
 
 
@@ -495,6 +495,36 @@ def test_a_surprise_heading_for_an_arm_at_rest_is_ranked_and_one_passing_by_is_w
         _run(dut, moving, 0.01)
         ranked = [kind for _, kind, _ in dut.metrics.events]
         assert (ranked[:1] in (["unsafe_retreat"], ["unsafe_stop"], ["keep"], ["retreat"])) == heading_in, ranked
+
+
+def test_a_surprise_that_every_option_meets_on_its_best_guess_leaves_the_arm_at_rest_where_it_is(setting):
+    # The demo's cylinder 60 ms after its first turn toward the arm, parked at the start pose
+    # (the estimate of that run, its motion not known yet: a second ahead it may be anywhere
+    # within metres). Its trend (accelerating at 6.4 m/s^2 toward the arm) runs on through the
+    # pose it really turns 2 cm short of, and through every refuge, so staying and every
+    # retreat meet it on the guess. The ranking picked the move whose guessed contact came
+    # later, by intrusions into a prediction that wide, and the arm fled its safe parked pose
+    # into the swing. It stays. (Decided with a 0.1 s reaction guess, as under load: the
+    # retreat then ranked first; with other guesses stopping ranked first, at rest that is staying.)
+    from rmini_drake.predictive.prediction import Trend
+    _, problem = setting
+    q = problem.start_q
+    dut = _dut(setting, fixed_latency_s=0.1)
+    swing = ScenePrediction((ObstaclePrediction(
+        0, True, -0.06, np.array([1.70827, 0.00833, 0.49737]), np.array([0.58825, 0.11416, -0.00288]),
+        0.00427, 0.13757, 2.72618, 10.61725, 0.01282, 3.0,
+        trend=Trend(np.array([1.71048, 0.00628, 0.49719]), np.array([0.52522, 0.07189, -0.02552]),
+                    np.array([-6.38063, 0.26128, -0.13804]))),))
+    checker, settings = dut._checker, dut._settings
+    conflict = checker.first_conflict(checker.hold(q, 0.0, 1.0), swing, settings.react_margin_m)
+    assert conflict is not None and dut._surprised(0.0, swing, q, conflict)
+    assert checker.nominal_contact(checker.hold(q, 0.0, settings.react_horizon_s), swing)
+    simulator = _run(dut, swing, 0.01)
+    kinds = [kind for _, kind, _ in dut.metrics.events]
+    assert kinds == ["keep"], kinds
+    command = dut.cycle_state(simulator.get_context()).command
+    np.testing.assert_allclose(command.final_position, q)
+    assert not np.any(command.velocity(0.5))
 
 
 def _falling_onto(position, made_at, *, velocity=(0.0, 0.0, -0.8)):
