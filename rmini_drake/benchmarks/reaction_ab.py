@@ -18,18 +18,13 @@ ratio is the figure.
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from rmini_drake.atomic_files import atomic_write_text
-from rmini_drake.scenario.loader import load_scenario
-from rmini_drake.scenario.overlay import parse_assignments
+from rmini_drake.benchmarks.replay_cli import build_predictive_run, replay_main
 from rmini_drake.simulation import runner
 
 BASELINE = "full resolution (ranking_coarseness 1)"
@@ -72,12 +67,7 @@ def _replay(planner, reaction: _Reaction, settings) -> tuple[float, int, str]:
 
 
 def run(scenario_path: str, overrides: dict, *, duration: float | None, seed: int) -> dict:
-    overrides = dict(overrides, **{"planning.mode": "predictive", "planning.latency": "measured",
-                                   "output.replay": False})
-    if duration is not None:
-        overrides["duration_s"] = duration
-    scenario = load_scenario(scenario_path, overrides=overrides)
-    built = runner.build(scenario, seed=seed, meshcat=None, hardware=False, realtime_rate=0.0)
+    built, overrides = build_predictive_run(scenario_path, overrides, duration=duration, seed=seed)
     planner = built.sim.planner
     react, guess = planner._react, planner._reaction_guess
     recorded = _record(planner)
@@ -125,21 +115,8 @@ def report(out: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("scenario")
-    parser.add_argument("--duration", type=float, default=None, help="simulated seconds (default: the scenario's)")
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    parser.add_argument("--output", type=Path, default=Path("results/bench_reactions"))
-    args = parser.parse_args(argv)
-    out = run(args.scenario, parse_assignments(args.set), duration=args.duration, seed=args.seed)
-    text = report(out)
-    print(text)
-    args.output.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(args.output / "reactions.json", json.dumps(out, indent=2, default=str))
-    atomic_write_text(args.output / "summary.md", text + "\n")
-    print(f"results: {args.output}/reactions.json, summary.md")
-    return 0
+    return replay_main(argv, doc=__doc__, run=run, report=report, default_output="results/bench_reactions",
+                       json_name="reactions.json", default_seed=1)
 
 
 if __name__ == "__main__":

@@ -64,6 +64,12 @@ LATE_JUDGE_S = 0.05  # a late retreat from rest is judged again within this, and
 @dataclass(frozen=True)
 class PredictiveSettings:
     recheck_period_s: float = 0.02  # 50 Hz
+    # The committed command is re-checked on samples this many times as far apart as a leg is
+    # accepted on (0.5: twice as fine). Finer samples carry smaller between-samples allowances,
+    # so fewer fail by the allowance alone and need refining (each refinement a fresh set of
+    # predicted centres and queries): the re-check's median halved on the demo's run, its
+    # p95 about the same (rmini_drake.benchmarks.recheck_ab); as sound at any resolution.
+    recheck_coarseness: float = 0.5
     hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
     # ... and a leg's target, while some obstacle's motion is learnt periodic, for one whole
     # period (at most MAX_PARK_HORIZON_S): a pose inside its sweep is hit when it comes back,
@@ -374,7 +380,8 @@ class PredictiveCyclePlanner(LeafSystem):
         # around its parked end move with the clock: the cache is bounded.)
         if self._recheck_command is not command or len(self._recheck_cache) > RECHECK_CACHE_LIMIT:
             self._recheck_command = command
-            self._recheck_motion = self._checker.sample(command, command.start_time, command.end_time)
+            self._recheck_motion = self._checker.sample(command, command.start_time, command.end_time,
+                                                        coarseness=settings.recheck_coarseness)
             self._recheck_cache = {}
         motion = self._recheck_motion
         first = int(np.searchsorted(motion.times, t + 1e-9))
@@ -383,7 +390,8 @@ class PredictiveCyclePlanner(LeafSystem):
         qs += list(motion.qs[first:])
         keys += list(range(first, len(motion.times)))
         start = max(command.end_time, t)
-        parked = self._checker.hold(command.final_position, start, start + settings.hold_horizon_s)
+        parked = self._checker.hold(command.final_position, start, start + settings.hold_horizon_s,
+                                    coarseness=settings.recheck_coarseness)
         times += list(parked.times[1:])
         qs += [command.final_position] * (len(parked.times) - 1)
         keys += [("parked",)] * (len(parked.times) - 1)  # one pose: one entry bounds them all (spacetime)

@@ -2,7 +2,7 @@
 
 A trajectory is sampled in time so that, between two samples, no point of the arm moves
 more than `MAX_SAMPLE_MOTION_M` (the model's displacement bound) and no more than
-`MAX_SAMPLE_DT_S` passes (or a multiple of both, `coarseness`, where motions are only
+`MAX_SAMPLE_DT_S` passes (or a multiple of both, `coarseness`: coarser where motions are only
 ranked). At each sample the arm is placed at q(t) and every obstacle's shape at its
 predicted centre for t; Drake's signed-distance query gives the clearance d, and the
 sample passes when d >= r(t) + margin + allowance, with r the prediction's radius (the

@@ -192,6 +192,26 @@ def test_a_recheck_against_the_prediction_it_already_checked_is_not_repeated_whi
     blocker = _still(BLOCKER_AHEAD)
     assert dut._recheck(command.start_time + 0.02, command, blocker) is not None
 
+def test_the_recheck_samples_the_command_finer_than_legs_are_accepted_and_finds_the_same_conflicts(setting):
+    # recheck_coarseness 0.5: the committed command's samples half as far apart (in time and
+    # in any arm point's motion) as a leg's acceptance check, so fewer near misses need
+    # refining; an obstacle on the path is still found, and one far away still passes.
+    from rmini_drake.predictive.spacetime import MAX_SAMPLE_DT_S
+    far, blocker = _still([1.4, 0.9, 0.5]), _still(BLOCKER_AHEAD)
+    spacing, steps = {}, {}
+    for coarseness in (1.0, 0.5):
+        dut = _dut(setting, recheck_coarseness=coarseness)
+        simulator = _run(dut, far, 0.5)
+        command = dut.cycle_state(simulator.get_context()).command
+        assert dut._check_rest(0.52, command, far) is None
+        motion = dut._recheck_motion
+        assert np.all(np.diff(motion.times) <= coarseness * MAX_SAMPLE_DT_S + 1e-9)
+        spacing[coarseness], steps[coarseness] = len(motion.times), float(np.max(motion.arm_step_m))
+        conflict = dut._check_rest(0.54, command, blocker)
+        assert conflict is not None and conflict.time_s > 0.54
+    assert spacing[0.5] >= 1.8 * spacing[1.0] and steps[0.5] <= 0.6 * steps[1.0]
+
+
 def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_shape(setting):
     # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be
     # ~10 cm from where it stands. The route planned around its bare shape hugs it (and
