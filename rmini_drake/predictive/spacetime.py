@@ -30,6 +30,15 @@ DISTANCE_CUTOFF_M = 1.5
 # one step) is checked again with samples this many times finer on both sides, up to twice.
 REFINE_FACTOR = 4
 MAX_REFINEMENTS = 2
+# No motion the mode checks is longer (a leg, a wait, a period of parking): a longer span is a
+# bug upstream, and sampling it at >= 1 ms steps would fill memory rather than fail.
+MAX_SAMPLED_SPAN_S = 3600.0
+
+
+def _check_span(what: str, t0: float, t1: float) -> None:
+    if not (np.isfinite(t0) and np.isfinite(t1)) or t1 - t0 > MAX_SAMPLED_SPAN_S:
+        raise ValueError(f"SpaceTimeChecker.{what}: the span [{t0}, {t1}] s is not finite or longer than "
+                         f"{MAX_SAMPLED_SPAN_S:g} s; no motion the mode checks is (a caller computed a bad end time)")
 
 
 @dataclass
@@ -75,6 +84,7 @@ class SpaceTimeChecker:
     def sample(self, trajectory, t0: float, t1: float, *, coarseness: float = 1.0) -> SampledMotion:
         """Samples `trajectory` (value(t), velocity(t)) over [t0, t1] at the checking resolution
         (coarseness times coarser: still sound, each sample keeping half its neighbours' motion)."""
+        _check_span("sample", t0, t1)
         max_dt, max_motion = coarseness * MAX_SAMPLE_DT_S, coarseness * MAX_SAMPLE_MOTION_M
         times, t = [t0], t0
         while t < t1 - 1e-9:
@@ -104,6 +114,7 @@ class SpaceTimeChecker:
 
     def hold(self, q, t0: float, t1: float, *, coarseness: float = 1.0) -> SampledMotion:
         """q held from t0 to t1, sampled at the checking resolution (or coarseness times coarser)."""
+        _check_span("hold", t0, t1)
         times = np.linspace(t0, t1, max(2, int(np.ceil((t1 - t0) / (coarseness * MAX_SAMPLE_DT_S))) + 1))
         q = np.asarray(q, dtype=float)
         return SampledMotion(times, np.tile(q, (len(times), 1)), np.zeros(len(times) - 1), lambda _t: q, at_rest=True)

@@ -386,3 +386,16 @@ def test_nominal_guess_clearance_is_the_least_best_guess_distance_up_to_its_ceil
     assert dut.nominal_guess(hold, APPROACHING, ceiling_m=0.05)[1] == 0.05  # nothing below it
     assert dut.nominal_guess(hold, APPROACHING, until_s=0.5, ceiling_m=10.0)[1] > exact + 0.2  # 0.42 m farther then
     assert dut.nominal_guess(hold, ScenePrediction.nothing_seen(1), ceiling_m=0.1)[1] == 0.1
+
+
+def test_a_span_no_motion_has_is_refused_at_once_not_sampled_until_memory_runs_out(dut):
+    # Sampled at >= 1 ms steps, an end time of inf (or days away) would grow a list until the
+    # machine ran out of memory; it is a caller's bug, named at once.
+    q = np.zeros(6)
+    trajectory = JointCommandTrajectory.hold(q, 0.0)
+    for t1 in (np.inf, np.nan, 1e6):
+        with pytest.raises(ValueError, match="not finite or longer than"):
+            dut.sample(trajectory, 0.0, t1)
+        with pytest.raises(ValueError, match="not finite or longer than"):
+            dut.hold(q, 0.0, t1)
+    assert len(dut.sample(trajectory, 0.0, 10.0).times) > 1 and len(dut.hold(q, 0.0, 10.0).times) > 1
