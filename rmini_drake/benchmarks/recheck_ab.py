@@ -117,7 +117,7 @@ def report(out: dict) -> str:
                      f"p95 {1e3 * f['p95_s']:.2f} ms ({f['p95_s'] / base['p95_s']:.2f}x), "
                      f"p99 {1e3 * f['p99_s']:.2f} ms; distance queries median {f['median_queries']:.0f} "
                      f"p95 {f['p95_queries']:.0f} total {f['total_queries']}; "
-                     f"same answer as {BASELINE.split(' (')[0]} {f['same_answer_as_baseline']}/{out['rechecks']}")
+                     f"same answer as the first {f['same_answer_as_baseline']}/{out['rechecks']}")
     return "\n".join(lines)
 
 
