@@ -15,6 +15,7 @@ start delay), d(q, c') >= d(q, c) - |c' - c| certifies many samples without a qu
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,8 @@ MAX_SAMPLED_SPAN_S = 3600.0
 
 
 def _check_span(what: str, t0: float, t1: float) -> None:
-    if not (np.isfinite(t0) and np.isfinite(t1)) or t1 - t0 > MAX_SAMPLED_SPAN_S:
+    # (math, not numpy: this runs for every sampled motion; numpy on two scalars took 1.4 us, math 0.07 us.)
+    if not (math.isfinite(t0) and math.isfinite(t1)) or t1 - t0 > MAX_SAMPLED_SPAN_S:
         raise ValueError(f"SpaceTimeChecker.{what}: the span [{t0}, {t1}] s is not finite or longer than "
                          f"{MAX_SAMPLED_SPAN_S:g} s; no motion the mode checks is (a caller computed a bad end time)")
 

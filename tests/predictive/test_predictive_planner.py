@@ -192,6 +192,7 @@ def test_a_recheck_against_the_prediction_it_already_checked_is_not_repeated_whi
     blocker = _still(BLOCKER_AHEAD)
     assert dut._recheck(command.start_time + 0.02, command, blocker) is not None
 
+
 def test_the_recheck_samples_the_command_finer_than_legs_are_accepted_and_finds_the_same_conflicts(setting):
     # recheck_coarseness 0.5: the committed command's samples half as far apart (in time and
     # in any arm point's motion) as a leg's acceptance check, so fewer near misses need
