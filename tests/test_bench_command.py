@@ -129,21 +129,25 @@ def test_check_cost_measures_both_certificates_and_they_agree():
     assert world.edge_free(start, step) and ClearanceCertifier(world).edge_free(start, step)
 
 
-def test_recheck_ab_replays_every_recheck_of_a_run_at_both_resolutions():
+def test_recheck_ab_replays_every_recheck_of_a_run_in_each_variant():
     # The cylinder entering at 1 s: a 3 s predictive run re-checks its legs against it.
-    from rmini_drake.benchmarks.recheck_ab import BASELINE, REPEAT
+    from rmini_drake.benchmarks.recheck_ab import BASELINE, REFINED_TO_THE_END, REPEAT
     from rmini_drake.benchmarks.recheck_ab import run as replay_rechecks
     from rmini_drake.planning import motion_planner
     out = replay_rechecks(str(REPO / "scenarios" / "seed_dynamic_50.yaml"),
                           {"moving_obstacles[0].appear_time_s": 1.0, "stop_on_first_collision": False},
                           duration=3.0, seed=motion_planner._seeded_with or 7)
-    assert out["rechecks"] >= 50 and out["simulated_s"] == pytest.approx(3.0)
+    n = out["rechecks"]
+    assert n >= 50 and out["simulated_s"] == pytest.approx(3.0)
     variants = out["variants"]
-    assert set(variants) >= {BASELINE, REPEAT} and len(variants) == 3
+    assert set(variants) >= {BASELINE, REFINED_TO_THE_END, REPEAT} and len(variants) == 4
     # The same inputs and a cache of its own: the repeat answers as the first did, every time.
-    assert variants[REPEAT]["same_answer_as_baseline"] == out["rechecks"]
+    assert variants[REPEAT]["same_answer_as_baseline"] == n
     assert variants[REPEAT]["total_queries"] == variants[BASELINE]["total_queries"]
-    default = next(v for k, v in variants.items() if k not in (BASELINE, REPEAT))
-    assert default["recheck_coarseness"] < 1.0
-    # Both sound; they may differ only on near misses, at the edge of the react margin.
-    assert default["same_answer_as_baseline"] >= 0.9 * out["rechecks"]
+    default = next(v for k, v in variants.items() if k not in (BASELINE, REFINED_TO_THE_END, REPEAT))
+    assert default["recheck_coarseness"] < 1.0 and not default["refined_to_the_end"]
+    # Both resolutions sound; they may differ only on near misses, at the edge of the react margin.
+    assert default["same_decision_as_baseline"] >= 0.9 * n
+    # Not refining beyond the reaction horizon changes no reaction, and costs no more queries.
+    assert default["same_reaction_time_as_refined_to_the_end"] == n
+    assert default["total_queries"] <= variants[REFINED_TO_THE_END]["total_queries"]

@@ -1,4 +1,4 @@
-"""Re-check cost: every re-check of one predictive run replayed at two sampling resolutions, one run.
+"""Re-check cost: every re-check of one predictive run replayed in variants (resolution, refinement), one run.
 
     .venv/bin/python -m rmini_drake.benchmarks.recheck_ab scenarios/seed_dynamic_50.yaml --duration 60 \\
         --set perception.noise_std_m=0.005 --set perception.latency_s=0.03   # any `rmini run --set` override
@@ -7,15 +7,21 @@ Runs the scenario in predictive mode with measured latency and records the input
 re-check that was not already proved by the tick before (the tick's time, the committed
 command, the prediction). After the run each one is replayed on the run's own planner, the
 variants taking turns re-check by re-check, each with its own cache of distances (as the
-planner keeps one per committed command): `recheck_coarseness` 1 (the command sampled as a
-leg is accepted: the behaviour before), the default, and the first again (the floor of the
-agreement figure, and of the timing noise). Prints and writes (`--output`, default
-results/bench_recheck) wall time per re-check (median, p95, p99), distance queries (median,
-p95, total), and how often each variant's answer (a conflict, or clear) is the first's.
-Both resolutions are sound (each sample keeps half its neighbours' motion as well); a finer
-one answers a near miss without refining it. A run's summary reports the p95 over every
-tick, the ticks proved by the one before (~0 ms) and the prediction's evaluation included:
-this figure, over the re-checks that did work, is the stricter one.
+planner keeps one per committed command): `recheck_coarseness` 1 with near misses refined to
+the command's end (the command sampled as a leg is accepted: the behaviour before 873aaab),
+the default resolution refined to the end (before near misses beyond the reaction horizon
+were left unrefined), the default, and the first again (the floor of the agreement figures,
+and of the timing noise). Prints and writes (`--output`, default results/bench_recheck) wall
+time per re-check (median, p95, p99), distance queries (median, p95, total), how often each
+variant's answer (a conflict, or clear) is the first's, how often it reacts when the first
+does (a conflict within the reaction horizon: what the planner acts on; one beyond it is
+only watched), and how often that reaction's time is the one of the default resolution
+refined to the end (the same samples). Every variant is sound (each sample keeps half its
+neighbours' motion as well); a finer one answers a near miss without refining it, and one
+that does not refine beyond the horizon answers a near miss there as a conflict. A run's
+summary reports the p95 over every tick, the ticks proved by the one before (~0 ms) and the
+prediction's evaluation included: this figure, over the re-checks that did work, is the
+stricter one.
 """
 
 from __future__ import annotations
@@ -29,8 +35,9 @@ import numpy as np
 from rmini_drake.benchmarks.replay_cli import build_predictive_run, replay_main
 from rmini_drake.simulation import runner
 
-BASELINE = "as accepted (recheck_coarseness 1)"
-REPEAT = "as accepted again (the floor)"
+BASELINE = "as accepted, refined to the end (recheck_coarseness 1)"
+REFINED_TO_THE_END = "default resolution, refined to the end"
+REPEAT = "as accepted, refined to the end, again (the floor)"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -53,22 +60,34 @@ def _record(planner) -> list[_Recheck]:
 
 
 class _Variant:
-    """One resolution's settings and its own re-check cache (swapped into the planner to replay)."""
+    """One variant's settings and its own re-check cache (swapped into the planner to replay)."""
 
-    def __init__(self, settings):
+    def __init__(self, settings, *, refine_to_the_end: bool):
         self.settings = settings
+        self.refine_to_the_end = refine_to_the_end  # near misses beyond the reaction horizon refined too
         self.cache = (None, None, {})  # (command, its samples, distances), as the planner keeps them
-        self.walls, self.queries, self.answers = [], [], []
+        self.walls, self.queries, self.answers, self.decisions = [], [], [], []
 
     def replay(self, planner, recheck: _Recheck):
         planner._settings = self.settings
         planner._recheck_command, planner._recheck_motion, planner._recheck_cache = self.cache
-        queries = planner._checker.queries
+        checker = planner._checker
+        queries = checker.queries
+        if self.refine_to_the_end:  # the re-check's own call (not its refinements') refines everywhere
+            first_conflict = checker.first_conflict
+            checker.first_conflict = lambda *a, **k: first_conflict(*a, **dict(k, refine_until=np.inf)) \
+                if "depth" not in k else first_conflict(*a, **k)
         began = time.perf_counter()
-        conflict = planner._check_rest(recheck.t, recheck.command, recheck.prediction)
-        self.walls.append(time.perf_counter() - began)
-        self.queries.append(planner._checker.queries - queries)
+        try:
+            conflict = planner._check_rest(recheck.t, recheck.command, recheck.prediction)
+        finally:
+            self.walls.append(time.perf_counter() - began)
+            if self.refine_to_the_end:
+                del checker.first_conflict  # the class's method again
+        self.queries.append(checker.queries - queries)
         self.answers.append(conflict is None)
+        acted_on = conflict is not None and conflict.time_s - recheck.t <= self.settings.react_horizon_s
+        self.decisions.append(conflict.time_s if acted_on else None)
         self.cache = (planner._recheck_command, planner._recheck_motion, planner._recheck_cache)
 
 
@@ -80,28 +99,36 @@ def run(scenario_path: str, overrides: dict, *, duration: float | None, seed: in
     ran = runner.run(built, progress=False)
     planner._check_rest = check_rest
     default = planner._settings
-    variants = {BASELINE: _Variant(dataclasses.replace(default, recheck_coarseness=1.0)),
-                f"default (recheck_coarseness {default.recheck_coarseness:g})": _Variant(default),
-                REPEAT: _Variant(dataclasses.replace(default, recheck_coarseness=1.0))}
+    accepted = dataclasses.replace(default, recheck_coarseness=1.0)
+    variants = {BASELINE: _Variant(accepted, refine_to_the_end=True),
+                REFINED_TO_THE_END: _Variant(default, refine_to_the_end=True),
+                f"default (recheck_coarseness {default.recheck_coarseness:g}, near misses refined within "
+                f"{default.react_horizon_s:g} s)": _Variant(default, refine_to_the_end=False),
+                REPEAT: _Variant(accepted, refine_to_the_end=True)}
     for recheck in recorded:
         for variant in variants.values():
             variant.replay(planner, recheck)
     planner._settings = default
     out = {"scenario": scenario_path, "overrides": overrides, "seed": seed,
            "simulated_s": float(ran.context.get_time()), "rechecks": len(recorded), "variants": {}}
-    base = variants[BASELINE].answers
+    base, base_reacts = variants[BASELINE].answers, [d is not None for d in variants[BASELINE].decisions]
+    refined = variants[REFINED_TO_THE_END].decisions
     for name, variant in variants.items():
         walls, queries = np.array(variant.walls), np.array(variant.queries)
         empty = not len(walls)
         out["variants"][name] = {
             "recheck_coarseness": variant.settings.recheck_coarseness,
+            "refined_to_the_end": variant.refine_to_the_end,
             "median_s": None if empty else float(np.median(walls)),
             "p95_s": None if empty else float(np.percentile(walls, 95)),
             "p99_s": None if empty else float(np.percentile(walls, 99)),
             "median_queries": None if empty else float(np.median(queries)),
             "p95_queries": None if empty else float(np.percentile(queries, 95)),
             "total_queries": int(queries.sum()),
-            "same_answer_as_baseline": int(sum(a == b for a, b in zip(variant.answers, base)))}
+            "same_answer_as_baseline": int(sum(a == b for a, b in zip(variant.answers, base))),
+            "same_decision_as_baseline": int(sum((d is not None) == b for d, b in zip(variant.decisions, base_reacts))),
+            # (The same samples: a conflict within the horizon is found at the same time, or neither has one.)
+            "same_reaction_time_as_refined_to_the_end": int(sum(a == b for a, b in zip(variant.decisions, refined)))}
     return out
 
 
@@ -117,7 +144,10 @@ def report(out: dict) -> str:
                      f"p95 {1e3 * f['p95_s']:.2f} ms ({f['p95_s'] / base['p95_s']:.2f}x), "
                      f"p99 {1e3 * f['p99_s']:.2f} ms; distance queries median {f['median_queries']:.0f} "
                      f"p95 {f['p95_queries']:.0f} total {f['total_queries']}; "
-                     f"same answer as the first {f['same_answer_as_baseline']}/{out['rechecks']}")
+                     f"same answer as the first {f['same_answer_as_baseline']}/{out['rechecks']}, "
+                     f"reacts when the first does {f['same_decision_as_baseline']}/{out['rechecks']}; "
+                     f"same reaction time as '{REFINED_TO_THE_END}' "
+                     f"{f['same_reaction_time_as_refined_to_the_end']}/{out['rechecks']}")
     return "\n".join(lines)
 
 

@@ -398,8 +398,11 @@ class PredictiveCyclePlanner(LeafSystem):
         qs = np.array(qs)
         steps = self._checker.arm_steps(qs)
         self._recheck_cache.pop("now", None)
+        # Beyond the reaction horizon a conflict is only watched (see _update), so a near miss
+        # there is not refined: it is answered as a conflict, and refined once it comes closer.
         return self._checker.first_conflict(SampledMotion(np.array(times), qs, steps, command.value), prediction,
-                                            settings.react_margin_m, cache=self._recheck_cache, keys=keys)
+                                            settings.react_margin_m, cache=self._recheck_cache, keys=keys,
+                                            refine_until=t + settings.react_horizon_s)
 
     # -- leg start -------------------------------------------------------------------------
     def _timed(self, path, result, *, toppra: bool) -> _Candidate | None:

@@ -178,7 +178,7 @@ class SpaceTimeChecker:
 
     def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                        cache: dict | None = None, order: list[int] | None = None, depth: int = 0,
-                       keys=None, requirements=None) -> Conflict | None:
+                       keys=None, requirements=None, refine_until: float = np.inf) -> Conflict | None:
         """The earliest-checked failing sample, or None when the whole motion keeps clear.
 
         margin_m: one margin, or one per sample (a sample's finer refinement keeps its own).
@@ -189,6 +189,10 @@ class SpaceTimeChecker:
         motion failed), so a failing motion is usually rejected after one query.
         requirements: `_requirements(motion, prediction, margin_m)` already worked out (for
         another motion with the same times and arm steps: see parked_clear_until).
+        refine_until: a sample later than this that fails only by the between-samples allowance
+        is not refined but answered as a conflict there (still sound: a near miss is not proved
+        clear). The re-check only watches a conflict beyond its reaction horizon, so resolving a
+        near miss there changes no decision; half its slowest ticks did that.
         """
         centres, needed, bare = requirements or self._requirements(motion, prediction, margin_m)
         n = len(motion.times)
@@ -234,7 +238,7 @@ class SpaceTimeChecker:
             j = int(np.argmin(slack))
             if slack[j] < 0:
                 if np.all(np.where(seen[k], d - bare[k], np.inf) >= 0) and motion.evaluate is not None \
-                        and depth < MAX_REFINEMENTS \
+                        and depth < MAX_REFINEMENTS and motion.times[k] <= refine_until \
                         and self._refined_clear(motion, k, prediction, _margin_around(margin_m, k), depth,
                                                 cache, key):
                     continue  # only the between-samples allowance failed, and finer samples pass

@@ -213,6 +213,33 @@ def test_the_recheck_samples_the_command_finer_than_legs_are_accepted_and_finds_
     assert spacing[0.5] >= 1.8 * spacing[1.0] and steps[0.5] <= 0.6 * steps[1.0]
 
 
+def test_a_near_miss_beyond_the_reaction_horizon_is_watched_as_a_conflict_and_refined_when_it_comes_closer(setting):
+    # An obstacle crossing in front of the goal pose at 2 m/s, 2 cm beyond the react margin at
+    # its closest, 0.5 s after the arm parks there: 10 cm between the re-check's samples, a
+    # near miss that only finer samples prove clear. More than react_horizon_s ahead the
+    # re-check answers it as a conflict (only watched: nothing reacts to it), closer it refines.
+    from rmini_drake.predictive.reactions import straight_segments
+    from rmini_drake.systems.collision_monitor import ObstacleDistances
+    scenario, problem = setting
+    dut = _dut(setting)
+    distances, ys = ObstacleDistances(problem.world, 1.5), np.arange(-0.5, 0.0, 0.005)
+    x = 0.6
+    while min(distances.distances(problem.goal_q, [np.array([x, y, 0.5])])[0] for y in ys) \
+            < dut._settings.react_margin_m + 0.02:
+        x += 0.002
+    command = JointCommandTrajectory(straight_segments([problem.start_q, problem.goal_q], 0.0,
+                                                       np.full(6, 1.0), np.full(6, 2.0)))
+    passing_s = command.end_time + 0.5
+    crossing = ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([x, -0.28 - 2.0 * passing_s, 0.5]),
+                                                   np.array([0.0, 2.0, 0.0]), 0.0, 0.0, 0.0, 0.0, 0.002, 3.0),))
+    horizon = dut._settings.react_horizon_s
+    far = passing_s - horizon - 0.5
+    watched = dut._check_rest(far, command, crossing)
+    assert watched is not None and watched.time_s - far > horizon
+    assert _dut(setting, react_horizon_s=5.0)._check_rest(far, command, crossing) is None  # refined: clear
+    assert _dut(setting)._check_rest(passing_s - 0.7, command, crossing) is None
+
+
 def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_shape(setting):
     # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be
     # ~10 cm from where it stands. The route planned around its bare shape hugs it (and

@@ -260,6 +260,32 @@ def test_finer_samples_are_cached_and_give_the_same_answer(dut):
     assert dut.queries - before < len(hold.times)
 
 
+def _passing_close(world, speed_mps):
+    """Crossing in front of HOME along +y at speed_mps, 3 cm clear at its closest (at t = 0.5 s)."""
+    distances = ObstacleDistances(world, 1.5)
+    x = 0.5
+    while distances.distances(HOME, [np.array([x, 0.0, 0.5])])[0] < 0.03:
+        x += 0.002
+    return _prediction([x, -speed_mps * 0.5, 0.5], [0.0, speed_mps, 0.0], base_radius_m=0.0)
+
+
+def test_a_near_miss_after_refine_until_is_answered_as_a_conflict_not_refined(dut, world):
+    # 2 m/s: 10 cm between 50 ms samples, so the samples by the closest point pass only when
+    # refined. Refined they are clear; past refine_until they are a conflict, at a sample after it.
+    prediction, hold = _passing_close(world, 2.0), dut.hold(HOME, 0.0, 1.0)
+    assert dut.first_conflict(hold, prediction, 0.0) is None
+    assert dut.first_conflict(hold, prediction, 0.0, refine_until=1.0) is None
+    unrefined = dut.first_conflict(hold, prediction, 0.0, refine_until=0.2)
+    assert unrefined is not None and 0.2 < unrefined.time_s < 0.6
+
+
+def test_a_real_conflict_is_found_at_the_same_sample_whether_refined_or_not(dut):
+    hold = dut.hold(HOME, 0.0, 1.0)
+    refined = dut.first_conflict(hold, DARTING, 0.0)
+    assert refined is not None
+    assert dut.first_conflict(hold, DARTING, 0.0, refine_until=0.0) == refined
+
+
 def test_intrusion_until_a_time_counts_only_what_comes_before_it(dut):
     # The approaching cylinder reaches the parked arm after more than a second.
     hold = dut.hold(HOME, 0.0, 3.0)
