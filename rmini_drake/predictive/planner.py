@@ -755,11 +755,23 @@ class PredictiveCyclePlanner(LeafSystem):
             # Nor does it go back where the best guess has the obstacle go (a sphere swinging
             # back down onto the pose the arm had left): the options are ranked then too.
             staying = finishing or heading_back
+            # A leg in flight that ends sooner than going back is finished whatever the guess:
+            # it arrives at a cycle pose, where the arm was planned to park, and the guess (a
+            # trend extrapolated through a motion first seen half a second ago) is what a
+            # surprise does not know. Ranked against it, the arm crossing the cylinder's stroke
+            # as the cylinder first appeared stopped in it or turned back, and was hit in 7 of
+            # 48 runs of the demo's settings (finishing: 1 of 48, an arm already at rest).
+            finishing_leg = s.leg_active and finishing and not at_rest
             guess_until = t + settings.nominal_horizon_s
-            if staying and not self._checker.nominal_contact(
+            if finishing_leg or staying and not self._checker.nominal_contact(
                     self._checker.sample(old, t, guess_until), prediction):
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
+                why = ("the obstacle's motion is not known yet: finishing the leg in flight (it comes to "
+                       "rest sooner than any way back)")
+                events = self.metrics.events
+                if finishing_leg and not (events and events[-1][2] == why):  # once, not every tick
+                    events.append((t, "keep", why))
                 return None
             going_back = JointCommandTrajectory(prefix + retreat)
             kind = None if staying or self._checker.nominal_contact(

@@ -575,6 +575,36 @@ def test_a_surprise_that_every_option_meets_on_its_best_guess_leaves_the_arm_at_
     assert not np.any(command.velocity(0.5))
 
 
+@pytest.mark.parametrize("before_end_s", [0.5, 0.8, 1.1])
+def test_a_surprise_late_in_a_leg_lets_the_leg_finish_rather_than_stop_in_the_obstacles_way(setting, before_end_s):
+    # The first leg (start -> goal, across the cylinder's stroke) in flight when the cylinder is
+    # first seen: the demo's estimate of its first swing (wide a second ahead; its trend runs on
+    # through the goal pose). The leg ends sooner than any way back. Ranked against that guess,
+    # the arm was braked to a stop in the stroke at once or a few ticks later (in every one of
+    # these cases; in the demo's settings it was hit there in 7 of 48 runs). It finishes the leg.
+    from rmini_drake.predictive.prediction import Trend
+    _, problem = setting
+    dut = _dut(setting, fixed_latency_s=0.1)
+    context = dut.CreateDefaultContext()
+    dut.GetInputPort("position_measured").FixValue(context, np.zeros(6))
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 0.3, context, Simulator(dut, context))
+    leg = dut.cycle_state(context)
+    assert leg.leg_active
+    seen_at = leg.leg_end_s - before_end_s
+    simulator.AdvanceTo(seen_at)
+    swing = ScenePrediction((ObstaclePrediction(
+        0, True, seen_at - 0.06, np.array([1.70827, 0.00833, 0.49737]), np.array([0.58825, 0.11416, -0.00288]),
+        0.00427, 0.13757, 2.72618, 10.61725, 0.01282, 3.0,
+        trend=Trend(np.array([1.71048, 0.00628, 0.49719]), np.array([0.52522, 0.07189, -0.02552]),
+                    np.array([-6.38063, 0.26128, -0.13804]))),))
+    _run(dut, swing, seen_at + 0.1, context, simulator)
+    state = dut.cycle_state(context)
+    kinds = [kind for _, kind, _ in dut.metrics.events]
+    assert kinds == ["keep"] and "finishing the leg" in dut.metrics.events[0][2], dut.metrics.events
+    assert state.leg_active and state.command is leg.command
+    np.testing.assert_allclose(state.command.final_position, problem.goal_q)
+
+
 def _falling_onto(position, made_at, *, velocity=(0.0, 0.0, -0.8)):
     """An obstacle of unknown motion (a second ahead it may be anywhere within ~2 m: a surprise)
     coming down onto `position` from 0.75 m above it: its best guess reaches there within a second."""
