@@ -1,4 +1,4 @@
-"""Re-check cost: every re-check of one predictive run replayed in variants (resolution, refinement), one run.
+"""Re-check cost: every re-check of one predictive run replayed in variants (resolution, refinement, far samples).
 
     .venv/bin/python -m rmini_drake.benchmarks.recheck_ab scenarios/seed_dynamic_50.yaml --duration 60 \\
         --set perception.noise_std_m=0.005 --set perception.latency_s=0.03   # any `rmini run --set` override
@@ -8,17 +8,19 @@ re-check that was not already proved by the tick before (the tick's time, the co
 command, the prediction). After the run each one is replayed on the run's own planner, the
 variants taking turns re-check by re-check, each with its own cache of distances (as the
 planner keeps one per committed command): `recheck_coarseness` 1 with near misses refined to
-the command's end (the command sampled as a leg is accepted: the behaviour before 873aaab),
-the default resolution refined to the end (before near misses beyond the reaction horizon
-were left unrefined), the default, and the first again (the floor of the agreement figures,
-and of the timing noise). Prints and writes (`--output`, default results/bench_recheck) wall
+the command's end and every sample checked (the command sampled as a leg is accepted: the
+behaviour before 873aaab), the default resolution so (before 8df1bdd), near misses refined
+only within the reaction horizon but every sample beyond it checked (8df1bdd), the default
+(every `recheck_far_stride`-th sample beyond the horizon), and the first again (the floor of
+the agreement figures, and of the timing noise). Prints and writes (`--output`, default results/bench_recheck) wall
 time per re-check (median, p95, p99), distance queries (median, p95, total), how often each
 variant's answer (a conflict, or clear) is the first's, how often it reacts when the first
 does (a conflict within the reaction horizon: what the planner acts on; one beyond it is
 only watched), and how often that reaction's time is the one of the default resolution
 refined to the end (the same samples). Every variant is sound (each sample keeps half its
 neighbours' motion as well); a finer one answers a near miss without refining it, and one
-that does not refine beyond the horizon answers a near miss there as a conflict. A run's
+that does not refine beyond the horizon answers a near miss there as a conflict; fewer
+samples beyond it carry the arm motion of those they skip. A run's
 summary reports the p95 over every tick, the ticks proved by the one before (~0 ms) and the
 prediction's evaluation included: this figure, over the re-checks that did work, is the
 stricter one.
@@ -37,6 +39,7 @@ from rmini_drake.simulation import runner
 
 BASELINE = "as accepted, refined to the end (recheck_coarseness 1)"
 REFINED_TO_THE_END = "default resolution, refined to the end"
+EVERY_FAR_SAMPLE = "default resolution, refined within the horizon, every sample beyond it"
 REPEAT = "as accepted, refined to the end, again (the floor)"
 
 
@@ -99,11 +102,14 @@ def run(scenario_path: str, overrides: dict, *, duration: float | None, seed: in
     ran = runner.run(built, progress=False)
     planner._check_rest = check_rest
     default = planner._settings
-    accepted = dataclasses.replace(default, recheck_coarseness=1.0)
+    every = dataclasses.replace(default, recheck_far_stride=1)
+    accepted = dataclasses.replace(every, recheck_coarseness=1.0)
     variants = {BASELINE: _Variant(accepted, refine_to_the_end=True),
-                REFINED_TO_THE_END: _Variant(default, refine_to_the_end=True),
+                REFINED_TO_THE_END: _Variant(every, refine_to_the_end=True),
+                EVERY_FAR_SAMPLE: _Variant(every, refine_to_the_end=False),
                 f"default (recheck_coarseness {default.recheck_coarseness:g}, near misses refined within "
-                f"{default.react_horizon_s:g} s)": _Variant(default, refine_to_the_end=False),
+                f"{default.react_horizon_s:g} s, every {default.recheck_far_stride}th sample beyond it)":
+                    _Variant(default, refine_to_the_end=False),
                 REPEAT: _Variant(accepted, refine_to_the_end=True)}
     for recheck in recorded:
         for variant in variants.values():
@@ -119,6 +125,7 @@ def run(scenario_path: str, overrides: dict, *, duration: float | None, seed: in
         out["variants"][name] = {
             "recheck_coarseness": variant.settings.recheck_coarseness,
             "refined_to_the_end": variant.refine_to_the_end,
+            "far_stride": variant.settings.recheck_far_stride,
             "median_s": None if empty else float(np.median(walls)),
             "p95_s": None if empty else float(np.percentile(walls, 95)),
             "p99_s": None if empty else float(np.percentile(walls, 99)),

@@ -70,6 +70,11 @@ class PredictiveSettings:
     # predicted centres and queries): the re-check's median halved on the demo's run, its
     # p95 about the same (rmini_drake.benchmarks.recheck_ab); as sound at any resolution.
     recheck_coarseness: float = 0.5
+    # Beyond the reaction horizon (where a conflict is only watched) the re-check keeps every
+    # this-many-th of those samples, each carrying the summed arm motion of the samples it
+    # skips (sound: a bound on any arm point's motion between the two it keeps). Most of the
+    # slowest re-checks walked a waiting leg's 10-15 s to a watched conflict.
+    recheck_far_stride: int = 4
     hold_horizon_s: float = 1.0  # a parked arm must stay predicted-clear this long
     # ... and a leg's target, while some obstacle's motion is learnt periodic, for one whole
     # period (at most MAX_PARK_HORIZON_S): a pose inside its sweep is hit when it comes back,
@@ -385,24 +390,33 @@ class PredictiveCyclePlanner(LeafSystem):
             self._recheck_cache = {}
         motion = self._recheck_motion
         first = int(np.searchsorted(motion.times, t + 1e-9))
-        times, qs, keys = [t], [command.value(t)], ["now"]
-        times += list(motion.times[first:])
-        qs += list(motion.qs[first:])
-        keys += list(range(first, len(motion.times)))
+        horizon_end = t + settings.react_horizon_s
+        # The command's samples from t: all of them up to the horizon, then every
+        # recheck_far_stride-th (by index along the command, so ticks share their cached
+        # distances) and its end.
+        n = len(motion.times)
+        split = max(first, int(np.searchsorted(motion.times, horizon_end + 1e-9)))
+        far = np.arange(split, n)
+        far = far[(far % max(1, settings.recheck_far_stride) == 0) | (far == n - 1)]
+        kept = np.concatenate([np.arange(first, split), far]).astype(int)
         start = max(command.end_time, t)
         parked = self._checker.hold(command.final_position, start, start + settings.hold_horizon_s,
                                     coarseness=settings.recheck_coarseness)
-        times += list(parked.times[1:])
-        qs += [command.final_position] * (len(parked.times) - 1)
-        keys += [("parked",)] * (len(parked.times) - 1)  # one pose: one entry bounds them all (spacetime)
-        qs = np.array(qs)
+        now_q = np.asarray(command.value(t), dtype=float)
+        times = np.concatenate([[t], motion.times[kept], parked.times[1:]])
+        qs = np.vstack([now_q[None, :], motion.qs[kept], np.tile(command.final_position, (len(parked.times) - 1, 1))])
+        keys = ["now"] + kept.tolist() + [("parked",)] * (len(parked.times) - 1)  # one pose: one entry bounds them all
         steps = self._checker.arm_steps(qs)
+        skips = np.flatnonzero(np.diff(kept) > 1)
+        if len(skips):  # across skipped samples: the arm motion of every step between the two kept
+            travelled = np.concatenate([[0.0], np.cumsum(motion.arm_step_m)])
+            steps[1 + skips] = travelled[kept[skips + 1]] - travelled[kept[skips]]
         self._recheck_cache.pop("now", None)
         # Beyond the reaction horizon a conflict is only watched (see _update), so a near miss
         # there is not refined: it is answered as a conflict, and refined once it comes closer.
-        return self._checker.first_conflict(SampledMotion(np.array(times), qs, steps, command.value), prediction,
+        return self._checker.first_conflict(SampledMotion(times, qs, steps, command.value), prediction,
                                             settings.react_margin_m, cache=self._recheck_cache, keys=keys,
-                                            refine_until=t + settings.react_horizon_s)
+                                            refine_until=horizon_end)
 
     # -- leg start -------------------------------------------------------------------------
     def _timed(self, path, result, *, toppra: bool) -> _Candidate | None:

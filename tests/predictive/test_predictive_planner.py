@@ -240,6 +240,50 @@ def test_a_near_miss_beyond_the_reaction_horizon_is_watched_as_a_conflict_and_re
     assert _dut(setting)._check_rest(passing_s - 0.7, command, crossing) is None
 
 
+def test_beyond_the_reaction_horizon_the_recheck_keeps_every_fourth_sample_with_the_motion_it_skips(setting):
+    # A long command (there and back twice at a slow pace): up to react_horizon_s ahead every
+    # sample of the command is checked; beyond it every recheck_far_stride-th (by its index
+    # along the command) and the end, each step across skipped samples carrying their summed
+    # arm motion (a bound however the joints turn between them); an obstacle on the path far
+    # ahead is still found there, and one near is found where every sample finds it.
+    from rmini_drake.predictive.reactions import straight_segments
+    _, problem = setting
+    command = JointCommandTrajectory(straight_segments([problem.start_q, problem.goal_q, problem.start_q,
+                                                        problem.goal_q], 0.0, np.full(6, 0.5), np.full(6, 1.0)))
+    assert command.end_time > 6.0
+    checked = {}
+    for stride in (1, 4):
+        dut = _dut(setting, recheck_far_stride=stride)
+        first_conflict = dut._checker.first_conflict
+
+        def recording(motion, *args, stride=stride, first_conflict=first_conflict, **kwargs):
+            if "depth" not in kwargs:  # the re-check's own call, not a refinement's
+                checked[stride] = motion
+            return first_conflict(motion, *args, **kwargs)
+        dut._checker.first_conflict = recording
+        assert dut._check_rest(0.3, command, _still([1.4, 0.9, 0.5], accel_bound=0.0)) is None
+        blocker = _still(BLOCKER_AHEAD)
+        near = dut._check_rest(0.3, command, blocker)
+        assert near is not None and near.time_s - 0.3 <= dut._settings.react_horizon_s
+        checked[stride, "near"] = near
+        fine = dut._recheck_motion
+    horizon_end = 0.3 + dut._settings.react_horizon_s
+    every, strided = checked[1], checked[4]
+    within = every.times <= horizon_end
+    np.testing.assert_array_equal(strided.times[strided.times <= horizon_end], every.times[within])
+    assert len(strided.times) < 0.5 * len(every.times)
+    command_part = (strided.times > horizon_end) & (strided.times <= command.end_time)
+    indices = np.searchsorted(fine.times, strided.times[command_part])
+    np.testing.assert_allclose(fine.times[indices], strided.times[command_part])
+    assert np.all((indices % 4 == 0) | (indices == len(fine.times) - 1))
+    # Each step is at least the arm motion between its two samples, and across a skip it is the skipped steps' sum.
+    assert np.all(strided.arm_step_m >= dut._checker.arm_steps(strided.qs) - 1e-12)
+    k = int(np.flatnonzero(command_part)[0])
+    a, b = indices[0], indices[1]
+    assert strided.arm_step_m[k] == pytest.approx(float(np.sum(fine.arm_step_m[a:b])))
+    assert checked[4, "near"] == checked[1, "near"]
+
+
 def test_a_leg_goes_round_an_obstacle_whose_predicted_reach_is_wider_than_its_shape(setting):
     # Parked across the direct path, its velocity known to 2 cm/s: a second ahead it may be
     # ~10 cm from where it stands. The route planned around its bare shape hugs it (and
