@@ -177,6 +177,19 @@ def farthest_points(points: np.ndarray, count: int) -> np.ndarray:
     return points[chosen]
 
 
+_CELL_OFFSET = 1 << 20  # cells are indexed within +-2^20 voxels of the origin (+-52 km at 5 cm)
+
+
+def _visited_cells(points: np.ndarray, voxel_m: float) -> np.ndarray:
+    """The distinct voxel cells (integer indices, n x 3) the points fall in, in lexicographic
+    order: np.unique(..., axis=0), but with each cell packed into one int64 (its 1-D unique is
+    several times cheaper, and this runs for every prediction)."""
+    cells = np.floor(points / voxel_m).astype(np.int64) + _CELL_OFFSET
+    span = np.int64(2 * _CELL_OFFSET)
+    packed = np.unique((cells[:, 0] * span + cells[:, 1]) * span + cells[:, 2])
+    return np.stack([packed // (span * span), (packed // span) % span, packed % span], axis=1) - _CELL_OFFSET
+
+
 def _position_at(times, positions, t):
     return np.array([np.interp(t, times, positions[:, k]) for k in range(3)])
 
@@ -484,8 +497,7 @@ class TrackEstimator:
         recent = track.history_z[track.history_t > track.t - REGION_S]
         if len(recent) < 2:
             return None
-        cells = np.unique(np.floor(recent / REGION_VOXEL_M).astype(int), axis=0)
-        return farthest_points((cells + 0.5) * REGION_VOXEL_M, REGION_POINTS)
+        return farthest_points((_visited_cells(recent, REGION_VOXEL_M) + 0.5) * REGION_VOXEL_M, REGION_POINTS)
 
     def _periodic_bound(self, model: PeriodicModel, t: float):
         centres, periods = model.centres(np.array([t]))

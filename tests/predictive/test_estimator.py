@@ -598,3 +598,14 @@ def test_analog_replays_from_the_match_once_its_history_runs_out():
     analog = Analog(offset=np.array([0.0, 0.0, 0.5]), times=times, positions=positions)
     np.testing.assert_allclose(analog.centres(np.array([0.25, 1.25]))[:, 0], [0.25, 0.25])
     np.testing.assert_allclose(analog.centres(np.array([0.25]))[0, 2], 0.5)
+
+
+def test_visited_cells_are_numpys_unique_cells_in_the_same_order():
+    # Packed into one int64 per cell for speed: the same cells, lexicographically ordered, for
+    # points on both sides of the origin and far from it (farthest_points then picks the same).
+    from rmini_drake.predictive.estimator import _visited_cells
+    rng = np.random.default_rng(3)
+    for scale in (0.05, 1.0, 50.0):
+        points = rng.normal(size=(500, 3)) * scale + np.array([0.7, -0.4, 0.5])
+        np.testing.assert_array_equal(_visited_cells(points, 0.05),
+                                      np.unique(np.floor(points / 0.05).astype(int), axis=0))
