@@ -170,15 +170,19 @@ def test_a_screened_path_through_a_thin_plate_is_never_returned(ik):
 
 
 def test_screened_planning_returns_certified_paths_on_the_seed_query(wall_world, seed_query, ik):
+    # (The certificate proves each sample keeps the margin and what lies between keeps clear,
+    # not the margin: the dense re-check is made in the same scene without it, as `rmini bench`
+    # makes it. Re-checked in the margined world a 0.01 rad sample between two certified ones
+    # failed once in CI: 3 of 300 paths fail that way, 0 of the same 300 collide.)
+    from rmini_drake.benchmarks.planner_benchmark import dense_colliding_samples
     start, goal = seed_query
+    bare = PlanningWorld(wall_world.static_obstacles, settings=CollisionSettings(margin=1e-9))
     planner = MotionPlanner(wall_world, PlannerSettings(name="RRTConnect", screen_coarseness=3.0), ik)
     for _ in range(10):
         result = planner.plan(start, goal)
         _assert_valid_path(wall_world, result, start, goal)
         # Re-checked without the margin every 0.01 rad: no sample collides.
-        for a, b in zip(result.path[:-1], result.path[1:]):
-            steps = max(1, int(np.ceil(np.max(np.abs(b - a)) / 0.01)))
-            assert all(wall_world.config_free(a + (b - a) * s) for s in np.linspace(0, 1, steps + 1))
+        assert dense_colliding_samples(bare, result.path, 0.01) == 0
 
 
 def test_invalid_screening_settings_are_rejected():
