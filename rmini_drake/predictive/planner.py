@@ -781,11 +781,12 @@ class PredictiveCyclePlanner(LeafSystem):
                     self._checker.sample(old, t, guess_until), prediction):
                 self._quiet_until = t + settings.keep_cooldown_s
                 self.metrics.replan_walls.append(time.perf_counter() - began)
-                why = ("the obstacle's motion is not known yet: finishing the leg in flight (it comes to "
-                       "rest sooner than any way back)")
-                events = self.metrics.events
-                if finishing_leg and not (events and events[-1][2] == why):  # once, not every tick
-                    events.append((t, "keep", why))
+                if finishing_leg:
+                    why = ("the obstacle's motion is not known yet: finishing the leg in flight (it comes to "
+                           "rest sooner than any way back)")
+                    events = self.metrics.events
+                    if not (events and events[-1][2] == why):  # once, not every tick
+                        events.append((t, "keep", why))
                 return None
             going_back = JointCommandTrajectory(prefix + retreat)
             kind = None if staying or self._checker.nominal_contact(
