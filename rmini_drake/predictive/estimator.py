@@ -66,6 +66,7 @@ PERIOD_MATCH_FRACTION = 0.12
 REGION_S = 20.0  # the "where it has been" region covers this much recent history
 REGION_POINTS = 12  # ghosts per obstacle in the region planner's world
 REGION_VOXEL_M = 0.05  # the region is made of the cells of this size the obstacle visited
+REGION_CACHE_SIZE = 16  # cell sets whose farthest points are kept (a few per obstacle)
 MAX_PERIOD_COPIES = 8  # whole periods averaged into the replayed one (at most)
 RAW_TEMPLATE_COPIES = 3  # from this many copies on, the raw history is averaged (not the smoothed one)
 PERIODIC_MISSES = 3  # this many consecutive unforeseen measurements discard the periodic model
@@ -180,14 +181,24 @@ def farthest_points(points: np.ndarray, count: int) -> np.ndarray:
 _CELL_OFFSET = 1 << 20  # cells are indexed within +-2^20 voxels of the origin (+-52 km at 5 cm)
 
 
-def _visited_cells(points: np.ndarray, voxel_m: float) -> np.ndarray:
-    """The distinct voxel cells (integer indices, n x 3) the points fall in, in lexicographic
-    order: np.unique(..., axis=0), but with each cell packed into one int64 (its 1-D unique is
-    several times cheaper, and this runs for every prediction)."""
+def _packed_cells(points: np.ndarray, voxel_m: float) -> np.ndarray:
+    """The distinct voxel cells the points fall in, each packed into one int64, ascending (a
+    1-D unique is several times cheaper than np.unique(..., axis=0), and this runs for every
+    prediction)."""
     cells = np.floor(points / voxel_m).astype(np.int64) + _CELL_OFFSET
     span = np.int64(2 * _CELL_OFFSET)
-    packed = np.unique((cells[:, 0] * span + cells[:, 1]) * span + cells[:, 2])
+    return np.unique((cells[:, 0] * span + cells[:, 1]) * span + cells[:, 2])
+
+
+def _unpacked_cells(packed: np.ndarray) -> np.ndarray:
+    span = np.int64(2 * _CELL_OFFSET)
     return np.stack([packed // (span * span), (packed // span) % span, packed % span], axis=1) - _CELL_OFFSET
+
+
+def _visited_cells(points: np.ndarray, voxel_m: float) -> np.ndarray:
+    """The distinct voxel cells (integer indices, n x 3) the points fall in, in lexicographic
+    order: np.unique(..., axis=0)'s cells, by way of the packed ones."""
+    return _unpacked_cells(_packed_cells(points, voxel_m))
 
 
 def _position_at(times, positions, t):
@@ -231,19 +242,19 @@ def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_
     parabola extrapolates the motion from before the turn (a sphere that had turned down onto a
     parked arm was guessed to fly on past it for 0.2 s, and the arm stayed until too late),
     while a smooth motion's parabola is off a few millimetres over that span."""
+    longest = times > t_now - max(TREND_WINDOWS_S)
+    moments = _SuffixMoments(times[longest], positions[longest], t_now)
     for window in TREND_WINDOWS_S:
-        recent = times > t_now - window
-        tau = times[recent] - t_now
-        if len(tau) < TREND_MIN_SAMPLES or tau[-1] - tau[0] < TREND_MIN_SPAN_S:
+        first = moments.first_after(t_now - window)
+        if moments.count - first < TREND_MIN_SAMPLES or moments.span_from(first) < TREND_MIN_SPAN_S:
             return None
-        A = np.stack([np.ones_like(tau), tau, 0.5 * tau ** 2], axis=1)
-        if _foresees_newest(tau, A, positions[recent], noise_std_m):
+        if _foresees_newest(moments, first, noise_std_m):
             break
     else:
         return None
-    coefficients = np.linalg.lstsq(A, positions[recent], rcond=None)[0]
+    coefficients, normal_inverse = moments.parabola(first, moments.count)
     position, velocity, acceleration = coefficients
-    accel_std = max(noise_std_m, 1e-3) * np.sqrt(np.linalg.inv(A.T @ A)[2, 2])
+    accel_std = max(noise_std_m, 1e-3) * np.sqrt(normal_inverse[2, 2])
     norm = float(np.linalg.norm(acceleration))
     if norm < TREND_SIGNIFICANCE * accel_std * np.sqrt(3.0):
         return None
@@ -252,15 +263,63 @@ def fit_trend(times: np.ndarray, positions: np.ndarray, t_now: float, noise_std_
     return Trend(position, velocity, acceleration)
 
 
-def _foresees_newest(tau, A, positions, noise_std_m) -> bool:
-    """Whether the parabola fitted without the measurements of the last TREND_HOLDOUT_S predicts
-    their mean to within TREND_FORECAST_TOLERANCE_M plus that mean's noise (true when too few to say)."""
-    held_out = tau > -TREND_HOLDOUT_S
-    k = int(np.count_nonzero(held_out))
-    if k < 2 or len(tau) - k < TREND_MIN_SAMPLES:
+class _SuffixMoments:
+    """The sums a least-squares parabola through positions(tau) needs (design A = [1, tau,
+    tau^2/2]: A^T A, A^T Y, and the sums of A's rows and of Y), accumulated from the newest
+    sample back, so that the fit over any run of consecutive samples is two subtractions and a
+    3 x 3 inverse. The trend fits up to seven such runs per prediction (three windows, each
+    with and without its newest samples), all suffixes or near-suffixes of the longest window:
+    one pass over the samples serves them all. Three columns over 0.35-0.8 s of samples keep
+    cond(A^T A) within 2e3-4e4: the normal equations lose a few digits of sixteen (the fits
+    agree with lstsq's to 1e-12 m on recorded tracks)."""
+
+    def __init__(self, times: np.ndarray, positions: np.ndarray, t_now: float):
+        self.times = times
+        self.count = len(times)
+        tau = times - t_now
+        self.tau = tau
+        A = np.stack([np.ones_like(tau), tau, 0.5 * tau ** 2], axis=1)
+        rows = np.concatenate([(A[:, :, None] * A[:, None, :]).reshape(-1, 9),  # A^T A terms
+                               (A[:, :, None] * positions[:, None, :]).reshape(-1, 9),  # A^T Y terms
+                               A, positions], axis=1)
+        # suffix[i] = sum of rows i..end; suffix[count] = 0.
+        self._suffix = np.zeros((self.count + 1, rows.shape[1]))
+        self._suffix[:-1] = np.cumsum(rows[::-1], axis=0)[::-1]
+
+    def first_after(self, t: float) -> int:
+        """The first sample later than t (samples are in time order; compared in absolute
+        time, as a mask `times > t` would)."""
+        return int(np.searchsorted(self.times, t, side="right"))
+
+    def span_from(self, first: int) -> float:
+        return float(self.tau[-1] - self.tau[first]) if first < self.count else 0.0
+
+    def _sums(self, first: int, stop: int) -> np.ndarray:
+        return self._suffix[first] - self._suffix[stop]
+
+    def parabola(self, first: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
+        """The coefficients (3 x 3: rows position, velocity, acceleration) through samples
+        first..stop-1, and the inverse of their normal matrix."""
+        sums = self._sums(first, stop)
+        normal_inverse = np.linalg.inv(sums[:9].reshape(3, 3))
+        return normal_inverse @ sums[9:18].reshape(3, 3), normal_inverse
+
+    def mean_miss(self, coefficients: np.ndarray, first: int) -> np.ndarray:
+        """The mean of (position - parabola) over samples first..end."""
+        sums = self._sums(first, self.count)
+        return (sums[21:24] - sums[18:21] @ coefficients) / (self.count - first)
+
+
+def _foresees_newest(moments: _SuffixMoments, first: int, noise_std_m: float) -> bool:
+    """Whether the parabola fitted to samples first.. without those of the last TREND_HOLDOUT_S
+    predicts their mean to within TREND_FORECAST_TOLERANCE_M plus that mean's noise (true when
+    too few to say)."""
+    held_out = max(int(np.searchsorted(moments.tau, -TREND_HOLDOUT_S, side="right")), first)
+    k = moments.count - held_out
+    if k < 2 or held_out - first < TREND_MIN_SAMPLES:
         return True
-    early = np.linalg.lstsq(A[~held_out], positions[~held_out], rcond=None)[0]
-    miss = np.mean(positions[held_out] - A[held_out] @ early, axis=0)
+    early, _ = moments.parabola(first, held_out)
+    miss = moments.mean_miss(early, held_out)
     return bool(np.linalg.norm(miss) <= TREND_FORECAST_TOLERANCE_M + 3.0 * noise_std_m * np.sqrt(3.0 / k))
 
 
@@ -442,6 +501,7 @@ class TrackEstimator:
     def __init__(self, spec: EstimatorSpec):
         self.spec = spec
         self._r = max(spec.noise_std_m, 1e-3) ** 2
+        self._regions: dict[bytes, np.ndarray] = {}  # packed cell set -> its farthest points
 
     def ingest(self, track: Track, sample_time_s: float, z: np.ndarray) -> Track:
         z = np.asarray(z, dtype=float)
@@ -493,11 +553,22 @@ class TrackEstimator:
     def _region(self, track: Track) -> np.ndarray | None:
         """Where it has been lately: REGION_POINTS of the REGION_VOXEL_M cells its recent history
         visited (their centres, farthest-point samples). Cells, not the samples themselves, so
-        the region (and the route cached for it) stays the same while the sweep does."""
+        the region (and the route cached for it) stays the same while the sweep does; the
+        farthest points of a cell set seen before are looked up, not remade (a sweep visits the
+        same cells for seconds, and this runs at every measurement)."""
         recent = track.history_z[track.history_t > track.t - REGION_S]
         if len(recent) < 2:
             return None
-        return farthest_points((_visited_cells(recent, REGION_VOXEL_M) + 0.5) * REGION_VOXEL_M, REGION_POINTS)
+        packed = _packed_cells(recent, REGION_VOXEL_M)
+        key = packed.tobytes()
+        points = self._regions.get(key)
+        if points is None:
+            points = farthest_points((_unpacked_cells(packed) + 0.5) * REGION_VOXEL_M, REGION_POINTS)
+            points.setflags(write=False)  # shared by every prediction made from these cells
+            if len(self._regions) >= REGION_CACHE_SIZE:
+                self._regions.pop(next(iter(self._regions)))  # the oldest (dicts keep insertion order)
+            self._regions[key] = points
+        return points
 
     def _periodic_bound(self, model: PeriodicModel, t: float):
         centres, periods = model.centres(np.array([t]))

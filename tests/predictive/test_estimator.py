@@ -609,3 +609,42 @@ def test_visited_cells_are_numpys_unique_cells_in_the_same_order():
         points = rng.normal(size=(500, 3)) * scale + np.array([0.7, -0.4, 0.5])
         np.testing.assert_array_equal(_visited_cells(points, 0.05),
                                       np.unique(np.floor(points / 0.05).astype(int), axis=0))
+
+
+def test_the_trends_suffix_sums_fit_the_parabola_lstsq_fits_on_every_run_of_samples():
+    # The trend's fits (three windows, each with and without its newest samples) come from one
+    # pass of suffix sums and the normal equations: each must be the least-squares parabola of
+    # its samples, and the held-out mean miss the mean of their residuals.
+    from rmini_drake.predictive.estimator import _SuffixMoments
+    rng = np.random.default_rng(5)
+    times = np.sort(rng.uniform(10.0, 10.8, 25))
+    positions = np.stack([np.sin(3 * times), 0.5 * times ** 2, np.zeros(25)], axis=1) + rng.normal(0, 0.005, (25, 3))
+    moments = _SuffixMoments(times, positions, times[-1])
+    tau = times - times[-1]
+    A = np.stack([np.ones_like(tau), tau, 0.5 * tau ** 2], axis=1)
+    for first, stop in ((0, 25), (5, 25), (0, 20), (7, 19)):
+        expected = np.linalg.lstsq(A[first:stop], positions[first:stop], rcond=None)[0]
+        coefficients, normal_inverse = moments.parabola(first, stop)
+        np.testing.assert_allclose(coefficients, expected, atol=1e-9)
+        np.testing.assert_allclose(normal_inverse, np.linalg.inv(A[first:stop].T @ A[first:stop]), rtol=1e-9)
+        np.testing.assert_allclose(moments.mean_miss(coefficients, 20),
+                                   np.mean(positions[20:] - A[20:] @ coefficients, axis=0), atol=1e-12)
+    assert moments.first_after(times[4]) == 5  # strictly later, as the mask times > t
+
+
+def test_a_region_seen_before_is_the_same_points_and_cannot_be_changed_by_a_consumer():
+    # The farthest points of a cell set are cached: a sweep over the same cells gives the very
+    # points made the first time (read-only, so no prediction can alter another's), and a sweep
+    # into new cells makes new ones.
+    estimator = TrackEstimator(EstimatorSpec(noise_std_m=NOISE_M))
+    track = Track()
+    for i in range(300):
+        t = i / 30
+        track = estimator.ingest(track, t, np.array([0.8, 0.4 * np.sin(2 * np.pi * 0.5 * t), 0.5]))
+    first = estimator.predict(0, track).region
+    later = estimator.ingest(track, 10.0, np.array([0.8, 0.0, 0.5]))  # inside cells already visited
+    assert estimator.predict(0, later).region is first
+    with pytest.raises(ValueError):
+        first[0, 0] = 1.0
+    moved = estimator.ingest(later, 10.04, np.array([0.8, 0.0, 1.5]))  # a cell never visited
+    assert not np.array_equal(estimator.predict(0, moved).region, first)
