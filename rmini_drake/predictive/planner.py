@@ -48,6 +48,7 @@ from rmini_drake.predictive.estimator import REGION_VOXEL_M
 from rmini_drake.predictive.prediction import ScenePrediction
 from rmini_drake.predictive.reactions import brake, straight_segments
 from rmini_drake.predictive.spacetime import MAX_SAMPLE_MOTION_M, SampledMotion, SpaceTimeChecker
+from rmini_drake.predictive.step_out import step_out_pose
 from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
@@ -55,6 +56,7 @@ FORESEEN_RADIUS_M = 0.25  # ... but a conflict predicted this tightly, when it c
 FORESEEN_LEAD_S = 0.1  # ... if it comes no sooner than this: one upon the arm already says nothing of the motion
 END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start or goal pose is near
 RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
+STEP_OUT_SEED = 0  # step_out_pose's directions (a fixed seed: the same route for the same sweep)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
@@ -186,6 +188,16 @@ def _tried_first(order: list, motion: SampledMotion, conflict) -> list:
     the one where this motion failed, then the last few that did."""
     k = int(np.searchsorted(motion.times, conflict.time_s))
     return [k] + [i for i in order if i != k][:4]
+
+
+def _with_ends(path: np.ndarray, poses) -> np.ndarray:
+    """path from a stepped-out pose to another, with the poses it stepped out from at its ends."""
+    path = [np.asarray(q) for q in path]
+    if not np.allclose(path[0], poses[0]):
+        path = [np.asarray(poses[0])] + path
+    if not np.allclose(path[-1], poses[1]):
+        path = path + [np.asarray(poses[1])]
+    return np.array(path)
 
 
 def _truncate(command: JointCommandTrajectory, t: float) -> list:
@@ -542,29 +554,54 @@ class PredictiveCyclePlanner(LeafSystem):
             resolution, _ = self._legs.planner.resolve_goal(target, q_start)
             if resolution.q is None:
                 return None
-            # Where the sweep reaches the leg's own start or goal (the cycle poses sit 2 cm from
-            # the paper's cylinder at its closest), no route avoids it: a ghost the region world
-            # finds touching a pose keeps only END_GHOST_MARGIN_M there (collision padding), and
-            # the space-time check times the leg's ends around the obstacle.
-            # Keep the quickest route, ranked by its rest-to-rest timing (~100x cheaper than
-            # Toppra, which then times only the one kept).
             poses = (q_start, resolution.q)
+            world = self._region_planner.world
             touching = [i for i, g in enumerate(ghosts) if g is not None and not self._ghost_free(ghosts, i, poses)]
-            shrunk = END_GHOST_MARGIN_M - self._region_planner.world.settings.margin
-            with self._region_planner.world.moving_padding([shrunk if i in touching else 0.0
-                                                            for i in range(len(ghosts))]):
-                # A ghost that touches a pose even at END_GHOST_MARGIN_M is left out.
-                placed = [None if i in touching and not self._ghost_free(ghosts, i, poses) else g
-                          for i, g in enumerate(ghosts)]
-                solved = [r for r in (self._region_planner.plan(q_start, resolution.q, placed)
+            # Where the sweep reaches the leg's own start or goal (the cycle poses sit 2 cm from
+            # the paper's cylinder at its closest), the route first steps out, straight, to a
+            # pose that keeps the full margin, and keeps it from there on (see step_out.py);
+            # the space-time check times those end edges round the obstacle.
+            ends = [self._stepped_out(q, ghosts) for q in poses] if touching else list(poses)
+            if all(e is not None for e in ends):
+                solved = [r for r in (self._region_planner.plan(ends[0], ends[1], ghosts)
                                       for _ in range(REGION_ATTEMPTS)) if r.solved]
+                solved = [dataclasses.replace(r, path=_with_ends(r.path, poses)) for r in solved]
+            else:
+                # No pose to step out to: a ghost touching a pose keeps only END_GHOST_MARGIN_M
+                # over the whole route (collision padding), and one that touches even then is
+                # left out.
+                shrunk = END_GHOST_MARGIN_M - world.settings.margin
+                with world.moving_padding([shrunk if i in touching else 0.0 for i in range(len(ghosts))]):
+                    placed = [None if i in touching and not self._ghost_free(ghosts, i, poses) else g
+                              for i, g in enumerate(ghosts)]
+                    solved = [r for r in (self._region_planner.plan(q_start, resolution.q, placed)
+                                          for _ in range(REGION_ATTEMPTS)) if r.solved]
             if not solved:
                 return None
+            # Keep the quickest route, ranked by its rest-to-rest timing (~100x cheaper than
+            # Toppra, which then times only the one kept).
             legs = self._legs
             best = min(solved, key=lambda r: straight_segments(r.path, 0.0, legs.velocity_limit,
                                                                legs.acceleration_limit)[-1].t1)
             return self._timed(best.path, best, toppra=True)
         return self._cached_route(key, plan)
+
+    def _stepped_out(self, q, ghosts: list):
+        """step_out_pose from q on the region world: free of every ghost at the full margin, by
+        a straight edge that keeps END_GHOST_MARGIN_M from the ghosts q is that clear of (those
+        it touches even then are left out of the edge's check, as of the route's). Seeded: the
+        same inputs step out to the same pose."""
+        world = self._region_planner.world
+        shrunk = END_GHOST_MARGIN_M - world.settings.margin
+        touching = [g is not None and not self._ghost_free(ghosts, i, (q,)) for i, g in enumerate(ghosts)]
+        padding = [shrunk if t else 0.0 for t in touching]
+        with world.moving_padding(padding):
+            edge_ghosts = [None if t and not self._ghost_free(ghosts, i, (q,)) else g
+                           for i, (g, t) in enumerate(zip(ghosts, touching))]
+        limits = self._legs.planner.ik.kinematics.description
+        return step_out_pose(world, q, ghosts, edge_ghosts=edge_ghosts, edge_padding=padding,
+                             lower=limits.lower_limits, upper=limits.upper_limits,
+                             rng=np.random.default_rng(STEP_OUT_SEED))
 
     def _ghost_free(self, ghosts: list, i: int, poses) -> bool:
         """Ghost i alone is clear of every pose in the region world (at its current padding)."""

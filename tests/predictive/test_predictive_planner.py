@@ -317,10 +317,13 @@ def test_a_leg_keeps_the_parked_margin_at_its_poses_and_the_accept_margin_betwee
     assert np.all(plain._timed(result.path, result, toppra=True).margins == pytest.approx(settings.accept_margin_m))
 
 
-def test_a_route_round_the_whole_sweep_is_found_though_the_sweep_reaches_both_poses(setting):
+def test_a_route_round_the_whole_sweep_steps_out_of_it_where_the_sweep_reaches_both_poses(setting):
     # The paper's cylinder sweeps x = 0.3..1.7 m; at its closest it is 2 cm from both cycle
-    # poses, inside the region world's 3 cm margin: the ghosts there keep only a few
-    # millimetres (the leg's timing keeps it clear of the obstacle), the rest keep 3 cm.
+    # poses, inside the region world's 3 cm margin. The route steps out of that margin first
+    # (a short straight edge, timed round the obstacle by the space-time check) and keeps the
+    # full margin from every ghost from there, the near end's too: shrunk for the whole route
+    # instead, the near end's ghost let the route hug it for 1.5 s of a 4 s leg, and no start
+    # delay passed the cylinder there (every search of a 40 s run failed).
     scenario, problem = setting
     dut = _dut(setting, with_region_planner=True)
     z = np.zeros(3)
@@ -333,11 +336,8 @@ def test_a_route_round_the_whole_sweep_is_found_though_the_sweep_reaches_both_po
     placed = [None] * dut._region_planner.ghosts_per_obstacle
     placed[0] = sweep[0]
     assert not world.config_free(problem.start_q, placed)  # the near end touches the pose at 3 cm
-    # Away from its ends the route keeps the full margin from every ghost.
-    ghosts = list(sweep)
     middle = route.motion.qs[len(route.motion.qs) // 3: 2 * len(route.motion.qs) // 3]
-    far_ghosts = [g if g[0] > 0.6 else None for g in ghosts]
-    assert all(world.config_free(q, far_ghosts) for q in middle)
+    assert all(world.config_free(q, list(sweep)) for q in middle)
 
 
 def test_a_predicted_conflict_mid_leg_is_reacted_to_without_a_jump_and_within_the_limits(setting):
