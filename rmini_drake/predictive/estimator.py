@@ -191,14 +191,9 @@ def _packed_cells(points: np.ndarray, voxel_m: float) -> np.ndarray:
 
 
 def _unpacked_cells(packed: np.ndarray) -> np.ndarray:
+    """The cells (integer indices, n x 3) of _packed_cells, in lexicographic order."""
     span = np.int64(2 * _CELL_OFFSET)
     return np.stack([packed // (span * span), (packed // span) % span, packed % span], axis=1) - _CELL_OFFSET
-
-
-def _visited_cells(points: np.ndarray, voxel_m: float) -> np.ndarray:
-    """The distinct voxel cells (integer indices, n x 3) the points fall in, in lexicographic
-    order: np.unique(..., axis=0)'s cells, by way of the packed ones."""
-    return _unpacked_cells(_packed_cells(points, voxel_m))
 
 
 def _position_at(times, positions, t):

@@ -603,11 +603,11 @@ def test_analog_replays_from_the_match_once_its_history_runs_out():
 def test_visited_cells_are_numpys_unique_cells_in_the_same_order():
     # Packed into one int64 per cell for speed: the same cells, lexicographically ordered, for
     # points on both sides of the origin and far from it (farthest_points then picks the same).
-    from rmini_drake.predictive.estimator import _visited_cells
+    from rmini_drake.predictive.estimator import _packed_cells, _unpacked_cells
     rng = np.random.default_rng(3)
     for scale in (0.05, 1.0, 50.0):
         points = rng.normal(size=(500, 3)) * scale + np.array([0.7, -0.4, 0.5])
-        np.testing.assert_array_equal(_visited_cells(points, 0.05),
+        np.testing.assert_array_equal(_unpacked_cells(_packed_cells(points, 0.05)),
                                       np.unique(np.floor(points / 0.05).astype(int), axis=0))
 
 
