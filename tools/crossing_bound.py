@@ -37,7 +37,6 @@ from rmini_drake.modes.paper import cycle_targets
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, time_leg
 from rmini_drake.predictive.estimator import EstimatorSpec, Track, TrackEstimator
 from rmini_drake.predictive.prediction import ScenePrediction
-from rmini_drake.scenario.loader import build_planning_problem, load_scenario
 from rmini_drake.systems.collision_monitor import ObstacleDistances
 
 PHASES = 150  # start phases tried per period
@@ -103,11 +102,11 @@ def _swept_prediction(motion, period_s: float) -> ScenePrediction:
     return ScenePrediction((estimator.predict(0, track),))
 
 
-def sweep_routes(scenario_path: str, overrides: dict, motion, distances: ObstacleDistances, speed: float,
-                 period_s: float, attempts: int) -> dict:
-    """The predictive mode's own routes round the whole sweep (its planner's region candidate,
-    replanned `attempts` times): durations, time spent inside the sweep, the quickest's phases."""
-    built, _ = build_predictive_run(scenario_path, overrides, duration=None, seed=0)
+def sweep_routes(built, motion, distances: ObstacleDistances, speed: float, period_s: float,
+                 attempts: int) -> dict:
+    """The predictive mode's own routes round the whole sweep (the built run's planner's region
+    candidate, replanned `attempts` times): durations, time spent inside the sweep, the
+    quickest's phases."""
     planner, problem = built.sim.planner, built.problem
     prediction = _swept_prediction(motion, period_s)
     stroke = _sweep(motion, period_s)
@@ -148,14 +147,14 @@ def main(argv=None) -> int:
     for speed in (float(s) for s in args.speeds.split(",")):
         for frequency in (float(f) for f in args.frequencies.split(",")):
             overrides = {"speed_scaling": speed, "moving_obstacles[0].harmonic.frequency_hz": frequency}
-            scenario = load_scenario(Path(args.scenario), overrides=overrides)
-            problem = build_planning_problem(scenario)
-            motion = scenario.moving_obstacles[0].motion
+            built, _ = build_predictive_run(args.scenario, overrides, duration=None, seed=0)
+            problem = built.problem  # the predictive run's own: its planner routes round the sweep
+            motion = problem.scenario.moving_obstacles[0].motion
             distances = ObstacleDistances(problem.world)
             period = 1.0 / frequency
             row = {"speed": speed, "frequency_hz": frequency,
                    "direct": direct_crossing(problem, motion, distances, speed, period),
-                   "sweep": sweep_routes(args.scenario, overrides, motion, distances, speed, period, args.attempts)}
+                   "sweep": sweep_routes(built, motion, distances, speed, period, args.attempts)}
             free_leg = row["direct"][0]["duration_s"]
             row["obstacle_free_legs_per_min_bound"] = 60.0 / (free_leg + args.dwell_s)
             routes = row["sweep"]["routes"]
