@@ -250,6 +250,9 @@ class Driver:
                 self._reset_seq = seq
         if self._reset_seq is not None and not self.safety.faults(now) & DriverFault.RESET_PENDING:
             self._reset_seq = None  # confirmed or timed out
+        # Writing the command can itself find the port gone: judge the link again, so that a loss
+        # found while writing is told in this step's status, not first in a diag.
+        link_faults = self.link.faults(now)
         news = link_faults & ~self._link_faults  # a link fault that just appeared: say so at once
         self._link_faults = link_faults
         if link_faults and self.safety.measured is not None and (

@@ -178,6 +178,7 @@ def test_a_closed_pty_is_reported_as_link_lost_while_status_keeps_flowing(make_r
     assert diag is not None and diag["link_losses"] >= 1 and diag["link_up"] == 0
     unplugged = rig.emulator.wait_for_event(lambda e: e["event"] == "disconnect", timeout=1.0)
     assert unplugged is not None
+    rig.peer.pump(0.05)  # a status published with that diag may still be in the socket
     told = [s.t for s in rig.peer.statuses
             if s.t > unplugged["t"] and s.message.robot_mode == RobotMode.kOther]
     assert told and told[0] - unplugged["t"] <= 0.02 + SLACK, f"kOther after {told[0] - unplugged['t']:.3f} s"
