@@ -125,20 +125,21 @@ def parked_clearances(scenario: dict) -> tuple[float, float, float] | None:
     return result[0], result[1], at_entry
 
 
-def main(out: str):
-    rng = np.random.default_rng(2027)
+def main(out: str, seed: int = 2027, battery: str = "r3"):
+    """Draws COUNT motions with `seed` into OUT/{battery}_*.yaml and OUT/predictive_random{N}.yaml."""
+    rng = np.random.default_rng(seed)
     names, drawn, rejected = [], 0, 0
     while len(names) < COUNT:
         kind = "harmonic" if len(names) % 2 == 0 else "waypoints"
         what, obstacle = (harmonic if kind == "harmonic" else waypoints)(rng)
         drawn += 1
-        name = f"r3_{len(names) + 1:02d}_{kind}"
+        name = f"{battery}_{len(names) + 1:02d}_{kind}"
         scenario = {"name": name, **POSES, "moving_obstacles": [obstacle], **PREDICTIVE}
         clear = parked_clearances(scenario)
         if clear is None or max(clear[:2]) < MIN_PARKED_CLEARANCE_M:
             rejected += 1
             continue
-        header = (f"# Drawn at random (tools/random_motions.py, seed 2027): {what}.\n"
+        header = (f"# Drawn at random (tools/random_motions.py, seed {seed}): {what}.\n"
                   f"# Parked true clearance over {RUN_S:.0f} s: start {clear[0]:.3f} m, goal {clear[1]:.3f} m; "
                   f"at its appearance, from the arm crossing: {clear[2]:.3f} m.\n")
         dump(os.path.join(out, name + ".yaml"), header, scenario)
@@ -146,11 +147,15 @@ def main(out: str):
         print(f"{name}: {what}; parked clearance start {clear[0]:.3f} m, goal {clear[1]:.3f} m, "
               f"at its appearance from the crossing arm {clear[2]:.3f} m")
     print(f"{drawn} drawn, {rejected} rejected (no pose parked clear, or it appears inside the arm)")
+    experiment = f"predictive_random{battery.lstrip('r')}"
     header = ("# Predictive mode on ten motions drawn at random after it was developed (each file says what\n"
-              "# moves how; tools/random_motions.py draws them), against an obstacle-free baseline (README).\n"
-              "#   rmini experiment scenarios/predictive_random3.yaml --iterations 2 --duration 60\n")
-    write_experiment(out, "predictive_random3", names, names[0] + ".yaml", header)
+              f"# moves how; tools/random_motions.py draws them with seed {seed}), against an obstacle-free\n"
+              "# baseline (README).\n"
+              f"#   rmini experiment scenarios/{experiment}.yaml --iterations 2 --duration 60\n")
+    write_experiment(out, experiment, names, names[0] + ".yaml", header)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "scenarios")
+    # tools/random_motions.py [OUT [SEED BATTERY]]: r3 is seed 2027, r4 seed 2028 (drawn 2026-12-23).
+    args = sys.argv[1:]
+    main(args[0] if args else "scenarios", *([int(args[1]), args[2]] if len(args) >= 3 else []))
