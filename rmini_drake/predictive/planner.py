@@ -44,6 +44,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment
+from rmini_drake.predictive.dodge import dodge_segments
 from rmini_drake.predictive.estimator import REGION_VOXEL_M
 from rmini_drake.predictive.prediction import ScenePrediction
 from rmini_drake.predictive.reactions import brake, straight_segments
@@ -57,6 +58,9 @@ FORESEEN_LEAD_S = 0.1  # ... if it comes no sooner than this: one upon the arm a
 END_GHOST_MARGIN_M = 0.005  # what a route keeps from a ghost that its own start or goal pose is near
 RECHECK_CACHE_LIMIT = 20000  # distances kept for the re-check of one command (then it starts afresh)
 STEP_OUT_SEED = 0  # step_out_pose's directions (a fixed seed: the same route for the same sweep)
+STUCK_SEARCH_S = 2.0  # a parked arm with a conflict predicted on it still searches for a leg this often
+DODGE_SEED = 1  # dodge_segments' directions, with the time the dodge starts
+DODGE_STEADY_ACCEL_MPS2 = 1.5  # a best guess accelerating more than this is not dodged (see _steady)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
@@ -210,6 +214,15 @@ def _truncate(command: JointCommandTrajectory, t: float) -> list:
     return [s for s in kept if s.t1 >= t - 10.0] or [TimedSegment(t, t, None, command.value(t))]
 
 
+def _steady(prediction: ScenePrediction) -> bool:
+    """Every obstacle seen moves nearly straight at a steady speed (its trend's acceleration
+    within DODGE_STEADY_ACCEL_MPS2): a best guess worth dodging. An accelerating guess is not
+    (the paper's cylinder nearing its turn, 2 cm short of the parked start pose, is guessed to
+    plunge on through it: dodging it left the safe pose, and kept 4.5 mm instead of 2.1 cm)."""
+    return all(o.trend is not None and float(np.linalg.norm(o.trend.acceleration)) <= DODGE_STEADY_ACCEL_MPS2
+               for o in prediction.obstacles if o.present)
+
+
 class PredictiveCyclePlanner(LeafSystem):
     """The predictive mode's cycle-space planner and safety monitor/reactor.
 
@@ -257,6 +270,7 @@ class PredictiveCyclePlanner(LeafSystem):
         # After "nothing is better than the current command", conflicts are not re-ranked for
         # keep_cooldown_s (a cache of a decision, not dynamics: it only saves compute).
         self._quiet_until = -np.inf
+        self._last_leg_search_s = -np.inf  # when _start_leg last searched
         self.metrics = ModeMetrics()
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
         self._prediction = self.DeclareAbstractInputPort(
@@ -348,16 +362,30 @@ class PredictiveCyclePlanner(LeafSystem):
         # re-ranking, except for a conflict closer than urgent_s: a retreat that was the
         # least bad when chosen is not followed into the obstacle.
         quiet = t < self._quiet_until and not (conflict is not None and conflict.time_s - t <= settings.urgent_s)
+        reacted = None
         if conflict is not None and conflict.time_s - t <= settings.react_horizon_s and not quiet:
-            new = self._react(t, s, prediction, began, conflict) or new
-        elif not s.leg_active and t + 1e-9 >= s.retry_at_s:
+            reacted = self._react(t, s, prediction, began, conflict)
+            new = reacted or new
+        watched = conflict is None or conflict.time_s - t > settings.react_horizon_s or quiet
+        if reacted is None and not s.leg_active and t + 1e-9 >= s.retry_at_s and (
+                watched or self._at_rest(t, s) and t - self._last_leg_search_s >= STUCK_SEARCH_S):
             # At rest (a conflict beyond the reaction horizon is only watched: it is re-checked
             # next tick with fresher data): try to start the next leg, if perception is live.
+            # Also when a conflict has been predicted on the parked arm, and no reaction taken
+            # (none predicted safe, staying intrudes least), since the last search STUCK_SEARCH_S
+            # ago: a leg found is predicted clear, and without this the arm sat 25 s without a
+            # single search (h2_lunge_at_start). Not at every tick: each failed search is charged
+            # as latency, and the next retry waits for it.
             if self._perception_live(context, t):
                 new = self._start_leg(t, s, prediction, began)
         self.metrics.wall_total_s += time.perf_counter() - began
         if new is not None:
             state.get_mutable_abstract_state(self._state).set_value(new)
+
+    @staticmethod
+    def _at_rest(t: float, s: PredictiveState) -> bool:
+        """The command has ended and holds still: the arm is parked (a target, a refuge, a stop)."""
+        return t >= s.command.end_time and not np.any(s.command.velocity(t))
 
     def _perception_live(self, context, t: float) -> bool:
         """perception_ok (1 when unconnected); a hold is logged when it begins and timed while it lasts."""
@@ -734,6 +762,7 @@ class PredictiveCyclePlanner(LeafSystem):
                                    stopped_since_s=None)
 
     def _start_leg(self, t: float, s: PredictiveState, prediction, began: float) -> PredictiveState:
+        self._last_leg_search_s = t
         q_hold = s.command.final_position
         guess = self._guess(self.metrics.replan_walls)
         found = self._search(q_hold, t, t + guess, s.next_target, prediction)
@@ -764,7 +793,7 @@ class PredictiveCyclePlanner(LeafSystem):
         guess = self._reaction_guess()
         t_eff = t + guess
         old = s.command
-        at_rest = t >= old.end_time and not np.any(old.velocity(t))
+        at_rest = self._at_rest(t, s)
         stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
         prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
         prefix_motion = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
@@ -830,6 +859,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 self._checker.sample(going_back, t, max(going_back.end_time, guess_until)), prediction,
                 guess_until) else "unsafe_retreat"
         surprise_retreat = kind == "unsafe_retreat"
+        dodged = False
         if kind is None:
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q,
                                                          prefix_distances)
@@ -904,6 +934,20 @@ class PredictiveCyclePlanner(LeafSystem):
                 stop_rank = rank(stop_motion, 2)
                 retreat_rank = min(rank(retreat_motion, 3 if to_origin else 0),
                                    rank(window_motion, 3 if to_origin else 0, window_margins))
+                # When no option keeps switch_gain_m from the best guess: a nearby pose off its
+                # path (a refuge is seconds away, and the guess meets the arm on the way there as
+                # it meets the arm standing still; a guess grazing the parked arm, < 1 cm, ranked
+                # staying "clear", and a sphere coming straight at it was not left). Only then:
+                # its search (~0.1 s here) is charged as latency.
+                grazed = max(keep_rank[0], stop_rank[0], retreat_rank[0]) < (
+                    1, round(settings.switch_gain_m / settings.nominal_step_m))
+                dodge = self._dodge(stop, prediction, t + settings.nominal_horizon_s) \
+                    if grazed and _steady(prediction) else None
+                if dodge is not None:
+                    dodge_rank = rank(self._concat(prefix_motion, self._checker.sample(
+                        JointCommandTrajectory(dodge), stop.stop_time_s, horizon_end, coarseness=coarse)), 0)
+                    if dodge_rank > retreat_rank:
+                        retreat_rank, retreat, to_origin, dodged = dodge_rank, dodge, False, True
                 # A reaction under way (a retreat running to its refuge, a brake to a stop) goes
                 # on unless another is better by more than the noise moves these figures (see
                 # the settings). Re-ranked at every tick, options that intrude alike swapped
@@ -977,8 +1021,9 @@ class PredictiveCyclePlanner(LeafSystem):
                     kind, found, retreat = "late_stop", None, None
             else:
                 kind, found, retreat = "late_stop", None, None
+        dodging = "; a dodge off the best guess's path" if dodged and kind == "unsafe_retreat" else ""
         self.metrics.events.append((t, kind, f"predicted conflict at t = {conflict.time_s:.2f} s with obstacle "
-                                    f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm)"))
+                                    f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm){dodging}"))
         centres, _ = prediction.at([t])
         kw = dict(effective_at_s=t + latency, latency_s=latency, planning_wall_s=wall,
                   snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))
@@ -999,6 +1044,16 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.stops += 1
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
+
+    def _dodge(self, stop, prediction, until_s: float):
+        """dodge_segments from where the brake stops the arm (seeded by that time: deterministic)."""
+        limits = self._legs.planner.ik.kinematics.description
+        settings = self._settings
+        return dodge_segments(self._checker, self._legs.planner.world, stop.stop_q, stop.stop_time_s, prediction,
+                              until_s=until_s, velocity_limit=self._full_v, acceleration_limit=self._brake_a,
+                              lower=limits.lower_limits, upper=limits.upper_limits,
+                              rng=np.random.default_rng([DODGE_SEED, int(round(stop.stop_time_s * 1e3))]),
+                              ceiling_m=settings.nominal_ceiling_m, coarseness=2 * settings.ranking_coarseness)
 
     def _parked_out_of_the_guess(self, t: float, at_rest: bool, q, prediction) -> bool:
         """An arm at rest that nothing predicted-safe can take away stays while the best guess

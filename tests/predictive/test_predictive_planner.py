@@ -10,6 +10,7 @@ from pydrake.systems.analysis import Simulator
 from rmini_drake.modes.paper import cycle_targets
 from rmini_drake.modes.predictive import make_predictive_leg_planner, predictive_settings, region_planner
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
+from rmini_drake.predictive import planner as planner_module
 from rmini_drake.predictive.planner import PredictiveCyclePlanner
 from rmini_drake.predictive.prediction import ObstaclePrediction, PeriodicModel, ScenePrediction
 from rmini_drake.predictive.reactions import refuge_candidates
@@ -613,7 +614,10 @@ def test_a_surprise_that_every_option_meets_on_its_best_guess_leaves_the_arm_at_
     assert checker.nominal_contact(checker.hold(q, 0.0, settings.react_horizon_s), swing)
     simulator = _run(dut, swing, 0.01)
     kinds = [kind for _, kind, _ in dut.metrics.events]
-    assert kinds == ["keep"], kinds
+    # Kept, and a leg is still searched for from rest (none found: "wait"). Before, a conflict
+    # predicted on the parked arm at every tick left the search unreached, and an arm sat 25 s
+    # without one (h2_lunge_at_start).
+    assert kinds == ["keep", "wait"], kinds
     command = dut.cycle_state(simulator.get_context()).command
     np.testing.assert_allclose(command.final_position, q)
     assert not np.any(command.velocity(0.5))
@@ -721,3 +725,39 @@ def test_a_parked_arm_stays_while_the_best_guess_does_not_reach_it_within_the_re
                                                       0.01, 3.0),))
         assert dut._parked_out_of_the_guess(0.0, True, q, falling) == stays
         assert not dut._parked_out_of_the_guess(0.0, False, q, falling)  # a moving arm is ranked
+
+
+def test_a_parked_arm_that_the_best_guess_runs_into_dodges_a_short_way_off_its_path(sphere_setting, monkeypatch):
+    # r4_08 (tools/random_motions.py seed 2028): a sphere coming straight at the arm parked at
+    # the start pose at 0.5 m/s, seen 1.2 s ahead, its reach a second on wide (it turns at
+    # random corners). Nothing is predicted safe, and the guess met or grazed every option
+    # (staying, stopping, a refuge 2-4 s away): the arm stayed and was hit. It now dodges: a
+    # move of at most half a radian, under a second, that the guess misses.
+    _, problem = sphere_setting
+    q = problem.start_q
+    dut = _dut(sphere_setting)
+    away = np.array([0.82, 0.28, 0.42]) / np.linalg.norm([0.82, 0.28, 0.42])
+    from rmini_drake.predictive.prediction import Trend
+    at = np.array([0.43, 0.25, 0.42]) + 0.6 * away
+    steady = Trend(at, -0.5 * away, np.zeros(3))  # straight on, unaccelerated
+    coming = ScenePrediction((ObstaclePrediction(0, True, 0.0, at, -0.5 * away, 0.003, 0.05, 3.0, 1.0, 0.01, 3.0,
+                                                 trend=steady),))
+    checker, settings = dut._checker, dut._settings
+    assert checker.first_conflict(checker.hold(q, 0.0, 1.0), coming, settings.react_margin_m) is not None
+    assert checker.nominal_contact(checker.hold(q, 0.0, 2.0), coming, 2.0)
+    simulator = _run(dut, coming, 0.01)
+    reacted = [(kind, detail) for _, kind, detail in dut.metrics.events if kind != "wait"]
+    assert reacted and reacted[0][0] == "unsafe_retreat" and "dodge" in reacted[0][1], dut.metrics.events
+    command = dut.cycle_state(simulator.get_context()).command
+    assert np.linalg.norm(command.final_position - q) <= 0.5 + 1e-9
+    assert command.end_time < 1.2
+    assert not checker.nominal_contact(checker.sample(command, 0.0, 2.0), coming, 2.0)
+    # The same guess accelerating (a swing nearing its turn, which it may make short of the
+    # arm): not dodged, though a dodge is there to be had.
+    turning = ScenePrediction((dataclasses.replace(coming.obstacles[0], trend=dataclasses.replace(
+        steady, acceleration=-2.0 * away)),))
+    for bound, dodged in ((planner_module.DODGE_STEADY_ACCEL_MPS2, False), (10.0, True)):
+        monkeypatch.setattr(planner_module, "DODGE_STEADY_ACCEL_MPS2", bound)
+        dut = _dut(sphere_setting)
+        _run(dut, turning, 0.01)
+        assert any("dodge" in detail for _, _, detail in dut.metrics.events) == dodged, dut.metrics.events
