@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
-from rmini_drake.predictive.reactions import straight_segments
+from rmini_drake.predictive.reactions import poses_around, straight_segments
 
 DODGE_RADII_RAD = (0.25, 0.5)  # joint-space distances tried, nearest first
 DODGE_SAMPLES = 6  # random directions per distance
@@ -32,22 +32,16 @@ def dodge_segments(checker, world, q, t0: float, prediction, *, until_s: float, 
     obstacle does not touch and keeps farthest from (the first found to keep `ceiling_m`, nearest
     distance first). None: every sampled dodge meets the best guess."""
     q = np.asarray(q, dtype=float)
-    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     best = None  # (least best-guess distance, segments)
-    for radius in radii:
-        for _ in range(samples):
-            direction = rng.normal(size=len(q))
-            candidate = q + direction * (radius / np.linalg.norm(direction))
-            if np.any(candidate < lower) or np.any(candidate > upper):
-                continue
-            segments = straight_segments([q, candidate], t0, velocity_limit, acceleration_limit)
-            motion = checker.sample(JointCommandTrajectory(segments), t0, max(until_s, segments[-1].t1),
-                                    coarseness=coarseness)
-            contact_at, least = checker.nominal_guess(motion, prediction, until_s, ceiling_m=ceiling_m)
-            if contact_at < np.inf or (best is not None and least <= best[0]):
-                continue
-            if world.edge_free(q, candidate):  # the static scene, checked only for a new best
-                best = (least, segments)
-                if least >= ceiling_m:
-                    return segments  # clears the guess by the ceiling: none can rank higher
+    for candidate in poses_around(q, radii, samples, lower, upper, rng):
+        segments = straight_segments([q, candidate], t0, velocity_limit, acceleration_limit)
+        motion = checker.sample(JointCommandTrajectory(segments), t0, max(until_s, segments[-1].t1),
+                                coarseness=coarseness)
+        contact_at, least = checker.nominal_guess(motion, prediction, until_s, ceiling_m=ceiling_m)
+        if contact_at < np.inf or (best is not None and least <= best[0]):
+            continue
+        if world.edge_free(q, candidate):  # the static scene, checked only for a new best
+            best = (least, segments)
+            if least >= ceiling_m:
+                return segments  # clears the guess by the ceiling: none can rank higher
     return None if best is None else best[1]

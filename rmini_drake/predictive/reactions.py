@@ -48,6 +48,19 @@ def refuge_candidates(world, lower, upper, named: list, *, count: int, seed: int
     return refuges
 
 
+def poses_around(q, radii, samples: int, lower, upper, rng: np.random.Generator):
+    """Poses at each joint-space distance in `radii` from q (nearest first), `samples` random
+    directions from `rng` each, those outside the joint limits skipped (their draws still made:
+    the sequence depends on the seed alone)."""
+    q = np.asarray(q, dtype=float)
+    for radius in radii:
+        for _ in range(samples):
+            direction = rng.normal(size=len(q))
+            candidate = q + direction * (radius / np.linalg.norm(direction))
+            if not (np.any(candidate < lower) or np.any(candidate > upper)):
+                yield candidate
+
+
 def straight_segments(waypoints, t0: float, velocity_limit, acceleration_limit) -> list[TimedSegment]:
     """Rest-to-rest motion along straight joint-space segments, each with a synchronised
     trapezoidal (or triangular) velocity profile within the limits: exact, and far cheaper

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from rmini_drake.predictive.reactions import poses_around
+
 STEP_OUT_RADII_RAD = tuple(np.round(np.arange(0.1, 1.01, 0.1), 2))  # joint-space distances tried, nearest first
 STEP_OUT_SAMPLES = 48  # random directions per distance
 
@@ -29,13 +31,10 @@ def step_out_pose(world, q, ghosts: list, *, edge_ghosts: list, edge_padding: li
     q = np.asarray(q, dtype=float)
     if world.config_free(q, ghosts):
         return q
-    for radius in radii:
-        for _ in range(samples):
-            direction = rng.normal(size=len(q))
-            candidate = q + direction * (radius / np.linalg.norm(direction))
-            if np.any(candidate < lower) or np.any(candidate > upper) or not world.config_free(candidate, ghosts):
-                continue
-            with world.moving_padding(edge_padding):
-                if world.edge_free(q, candidate, edge_ghosts, edge_ghosts):
-                    return candidate
+    for candidate in poses_around(q, radii, samples, lower, upper, rng):
+        if not world.config_free(candidate, ghosts):
+            continue
+        with world.moving_padding(edge_padding):
+            if world.edge_free(q, candidate, edge_ghosts, edge_ghosts):
+                return candidate
     return None
