@@ -1,4 +1,5 @@
-"""Writes a third held-out battery, drawn at random: scenarios/r3_*.yaml and scenarios/predictive_random3.yaml.
+"""Writes a held-out battery drawn at random: scenarios/r3_*.yaml and predictive_random3.yaml
+(seed 2027), or r4_* and predictive_random4.yaml (seed 2028).
 
 The first two batteries were motions a person chose; this one is drawn from a stated
 distribution, so nobody picked where the obstacles go. Written on 2026-12-20 before
@@ -18,7 +19,8 @@ crossing between the poses when it appears, which no prediction can answer: each
 its clearance at its appearance from the arm at the start, at the goal and along the straight
 joint-space crossing between them, so such a contact can be told from a prediction's.
 
-    .venv/bin/python tools/random_motions.py scenarios
+    .venv/bin/python tools/random_motions.py scenarios             # r3, seed 2027
+    .venv/bin/python tools/random_motions.py scenarios 2028 r4     # r4 (drawn 2026-12-23)
 """
 
 import os
