@@ -65,6 +65,7 @@ MIN_COMPARE_S = 2.0
 PERIOD_MATCH_FRACTION = 0.12
 REGION_S = 20.0  # the "where it has been" region covers this much recent history
 REGION_POINTS = 12  # ghosts per obstacle in the region planner's world
+SWEEP_POINTS = 32  # a denser cover of the same cells (where a parked arm may wait: the planner's sweep distance)
 REGION_VOXEL_M = 0.05  # the region is made of the cells of this size the obstacle visited
 REGION_CACHE_SIZE = 16  # cell sets whose farthest points are kept (a few per obstacle)
 MAX_PERIOD_COPIES = 8  # whole periods averaged into the replayed one (at most)
@@ -545,9 +546,9 @@ class TrackEstimator:
             track = replace(track, periodic=model if model is not None else periodic, last_fit_s=sample_time_s)
         return track
 
-    def _region(self, track: Track) -> np.ndarray | None:
+    def _region(self, track: Track) -> tuple[np.ndarray, np.ndarray] | None:
         """Where it has been lately: REGION_POINTS of the REGION_VOXEL_M cells its recent history
-        visited (their centres, farthest-point samples). Cells, not the samples themselves, so
+        visited (their centres, farthest-point samples), and SWEEP_POINTS of them. Cells, not the samples themselves, so
         the region (and the route cached for it) stays the same while the sweep does; the
         farthest points of a cell set seen before are looked up, not remade (a sweep visits the
         same cells for seconds, and this runs at every measurement)."""
@@ -558,8 +559,12 @@ class TrackEstimator:
         key = packed.tobytes()
         points = self._regions.get(key)
         if points is None:
-            points = farthest_points((_unpacked_cells(packed) + 0.5) * REGION_VOXEL_M, REGION_POINTS)
-            points.setflags(write=False)  # shared by every prediction made from these cells
+            # SWEEP_POINTS farthest points; their first REGION_POINTS are the region's (the
+            # greedy choice is the same up to there).
+            sweep = farthest_points((_unpacked_cells(packed) + 0.5) * REGION_VOXEL_M, SWEEP_POINTS)
+            points = (sweep[:REGION_POINTS], sweep)
+            for a in points:
+                a.setflags(write=False)  # shared by every prediction made from these cells
             if len(self._regions) >= REGION_CACHE_SIZE:
                 self._regions.pop(next(iter(self._regions)))  # the oldest (dicts keep insertion order)
             self._regions[key] = points
@@ -579,6 +584,7 @@ class TrackEstimator:
         speed_bound = 1.25 * max(track.fastest_mps, float(np.linalg.norm(x[3:])), spec.min_speed_bound_mps / 1.25)
         velocity_std = float(np.sqrt(np.max(np.diag(P)[3:])))
         accel_bound = max(spec.min_accel_bound_mps2, 1.5 * track.hardest_mps2, speed_bound ** 2 / TURN_LENGTH_M)
+        region = self._region(track)
         return ObstaclePrediction(
             obstacle=index, present=True, made_at_s=track.t, position=x[:3].copy(),
             velocity=x[3:].copy(), position_std_m=position_std, velocity_std_mps=velocity_std,
@@ -586,7 +592,8 @@ class TrackEstimator:
             accel_bound_mps2=accel_bound,
             jump_bound_mps=1.25 * track.largest_jump_mps,
             base_radius_m=spec.confidence * position_std, confidence=spec.confidence,
-            max_speed_mps=spec.max_speed_mps, region=self._region(track),
+            max_speed_mps=spec.max_speed_mps, region=None if region is None else region[0],
+            sweep=None if region is None else region[1], tracked_s=float(track.t - track.history_t[0]),
             periodic=track.periodic,
             trend=fit_trend(track.history_t, track.history_z, track.t, spec.noise_std_m, accel_bound),
             analog=None if track.periodic is not None else fit_analog(track.history_t, track.history_z, track.t,

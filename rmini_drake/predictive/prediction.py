@@ -134,6 +134,8 @@ class ObstaclePrediction:
     # Where it has been lately: representative positions (farthest-point samples of the
     # recent history), for planning routes around its whole sweep. None: not enough history.
     region: np.ndarray | None = None
+    sweep: np.ndarray | None = None  # the same cells covered more densely (SWEEP_POINTS): where not to wait
+    tracked_s: float = 0.0  # how long it has been measured (up to the estimator's history, 40 s)
     trend: Trend | None = None  # the recent motion's fit (nominal_centres); None: too few measurements
     analog: Analog | None = None  # what followed the last state like the present one (nominal_centres)
 
