@@ -19,3 +19,13 @@ def assert_one_line_error(result, *fragments):
     assert len(lines) == 1 and "Traceback" not in result.stderr, result.stderr
     for fragment in fragments:
         assert fragment in lines[0], lines[0]
+
+
+def sphere_scene(radius_m: float):
+    """(scenario, problem): seed_dynamic_50 in predictive mode, its cylinder made a sphere of
+    radius_m (an obstacle small enough to come at the arm from any side)."""
+    from rmini_drake.scenario.loader import build_planning_problem, load_scenario
+    scenario = load_scenario(REPO / "scenarios" / "seed_dynamic_50.yaml",
+                             overrides={"planning.mode": "predictive", "moving_obstacles[0].shape": "sphere",
+                                        "moving_obstacles[0].size": [radius_m]})
+    return scenario, build_planning_problem(scenario, parallelism=False)

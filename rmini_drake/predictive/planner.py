@@ -50,6 +50,7 @@ from rmini_drake.predictive.prediction import ScenePrediction
 from rmini_drake.predictive.reactions import brake, straight_segments
 from rmini_drake.predictive.spacetime import MAX_SAMPLE_MOTION_M, SampledMotion, SpaceTimeChecker
 from rmini_drake.predictive.step_out import step_out_pose
+from rmini_drake.predictive.waiting import SweepDistances, roaming, sweep_clearance
 from rmini_drake.systems.cycle_space_planner import LegPlanner, LegRecord
 
 SURPRISE_RADIUS_M = 0.5  # a prediction this wide a reaction horizon ahead foresees nothing useful
@@ -65,6 +66,13 @@ REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
 LATE_JUDGE_S = 0.05  # a late retreat from rest is judged again within this, and leaves after it
+# A parked arm this near a roaming obstacle's sweep (its geometry at any of the cells it
+# visited lately; waiting.py) waits at a refuge RELOCATE_GAIN_M farther from it, judged within
+# RELOCATE_JUDGE_S. 0.15 m: what a 1.5 m/s obstacle covers in 0.1 s, the warning a turn gives.
+WAIT_SEPARATION_M = 0.15
+RELOCATE_GAIN_M = 0.1
+RELOCATE_JUDGE_S = 0.05
+RELOCATE_TRIES = 5  # refuges judged at most per relocation
 
 
 @dataclass(frozen=True)
@@ -131,6 +139,10 @@ class PredictiveSettings:
     # clock catches up and the command runs on; the hold keeps the gap under the driver's jump
     # threshold (0.3 rad), which would otherwise latch.
     max_tracking_error_rad: float = 0.0
+    # After a failed leg search, an arm parked in a roaming obstacle's sweep goes to wait out
+    # of it (_wait_elsewhere): an obstacle that turns at random gives a parked arm in its path
+    # 0.1-0.4 s of warning, too little to move away.
+    wait_out_of_sweeps: bool = True
 
 
 @dataclass
@@ -271,6 +283,7 @@ class PredictiveCyclePlanner(LeafSystem):
         # keep_cooldown_s (a cache of a decision, not dynamics: it only saves compute).
         self._quiet_until = -np.inf
         self._last_leg_search_s = -np.inf  # when _start_leg last searched
+        self._sweep_distances = SweepDistances(checker)
         self.metrics = ModeMetrics()
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
         self._prediction = self.DeclareAbstractInputPort(
@@ -785,7 +798,72 @@ class PredictiveCyclePlanner(LeafSystem):
                                reason="no leg keeps clear of the predicted occupancy within max_wait_s", **kw)
             self.metrics.events.append((t, "wait", f"no predicted-safe leg yet ({self.last_search_failure})"))
             s = dataclasses.replace(s, log=s.log + (record,), legs_failed=s.legs_failed + 1)
+            moved = self._wait_elsewhere(t, s, prediction, began) if self._at_rest(t, s) else None
+            if moved is not None:
+                return moved
         return dataclasses.replace(s, retry_at_s=t + max(latency, self._settings.retry_delay_s))
+
+    def _wait_elsewhere(self, t: float, s: PredictiveState, prediction, began: float) -> PredictiveState | None:
+        """After a failed leg search, parked within WAIT_SEPARATION_M of a roaming obstacle's
+        sweep (waiting.py): go and wait at the quickest reached refuge that is RELOCATE_GAIN_M
+        farther from it and out of it (WAIT_SEPARATION_M), reached by a straight edge free of the static scene whose
+        motion (leaving RELOCATE_JUDGE_S after the search's wall time) stays predicted-clear no
+        shorter than staying would (to within fallback_bucket_s) and meets no best-guess contact
+        over nominal_horizon_s.
+        The leg to the same target is searched from there. None: stay."""
+        if not self._settings.wait_out_of_sweeps or not self._refuges:
+            return None
+        obstacles = roaming(prediction)
+        if not obstacles:
+            return None
+        settings = self._settings
+        q_here = s.command.final_position
+        here = sweep_clearance(self._sweep_distances, q_here, prediction, obstacles, covered=True)
+        if here >= WAIT_SEPARATION_M:
+            return None
+        # The quickest to reach first (the way there crosses the sweep too: a move of 2.5 s
+        # was run into on its way), of those far enough by the sweep's points (cheap; the
+        # cover, which is checked next, is no farther).
+        needed = max(here + RELOCATE_GAIN_M, WAIT_SEPARATION_M)  # (there, it is out of the sweep: it stays)
+        far = [i for i, q in enumerate(self._refuges)
+               if sweep_clearance(self._sweep_distances, q, prediction, obstacles, covered=False) >= needed]
+        far.sort(key=lambda i: straight_segments([q_here, self._refuges[i]], 0.0, self._full_v, self._brake_a)[-1].t1)
+        world = self._legs.planner.world
+        leave = None
+        for i in far[:RELOCATE_TRIES]:
+            distance = sweep_clearance(self._sweep_distances, self._refuges[i], prediction, obstacles, covered=True)
+            if distance < needed:
+                continue
+            leave = leave or t + (time.perf_counter() - began) + RELOCATE_JUDGE_S
+            q = self._refuges[i]
+            if not world.edge_free(q_here, q):
+                continue
+            segments = straight_segments([q_here, q], leave, self._full_v, self._brake_a)
+            end = segments[-1].t1 + settings.hold_horizon_s
+            go = self._concat(self._checker.hold(q_here, t, leave),
+                              self._checker.sample(JointCommandTrajectory(segments), leave, end))
+            if self._checker.nominal_contact(go, prediction, t + settings.nominal_horizon_s):
+                continue
+            # (Within fallback_bucket_s: a prediction that wide has both in conflict a few
+            # tenths ahead, 0.29 s moving against 0.30 s staying.)
+            if self._clear_until(go, prediction) < self._clear_until(self._checker.hold(q_here, t, end),
+                                                                     prediction) - settings.fallback_bucket_s:
+                continue
+            wall = time.perf_counter() - began
+            if t + self._latency(wall) > leave:
+                return None  # judged too slowly: the start it was judged for has passed
+            self.metrics.retreats += 1
+            self.metrics.reaction_walls.append(wall)
+            self.metrics.events.append((t, "retreat", f"waiting out of a roaming obstacle's sweep: {here * 100:.1f} "
+                                        f"cm from it here, {distance * 100:.1f} cm at refuge {i}"))
+            command = JointCommandTrajectory([TimedSegment(t, leave, None, q_here)] + segments)
+            self._quiet_until = segments[-1].t1
+            # The refuge is where a surprise on the way sends the arm on to (origin_q): not back
+            # into the sweep it is leaving (a relocation turned back by the next tick's
+            # reaction left the arm where the track then ran into it).
+            return dataclasses.replace(s, command=command, retry_at_s=segments[-1].t1, origin_q=q.copy(),
+                                       stopped_since_s=t if s.stopped_since_s is None else s.stopped_since_s)
+        return None
 
     # -- reactions -----------------------------------------------------------------------
     def _react(self, t: float, s: PredictiveState, prediction, began: float, conflict) -> PredictiveState | None:

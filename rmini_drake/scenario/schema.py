@@ -128,6 +128,9 @@ class PredictiveSpec:
     # ... unless the next leg can leave that pose, clear, before the obstacle comes back: then
     # it is visited between the obstacle's passes.
     visit_between_passes: bool = True
+    # After a failed leg search, an arm parked within 15 cm of where an obstacle that does not
+    # repeat has been lately goes to wait at a refuge out of its sweep (README).
+    wait_out_of_sweeps: bool = True
     max_wait_s: float = 3.0  # latest start delay a leg may choose
     accept_margin_m: float = 0.03  # new legs keep this beyond the predicted occupancy (hysteresis over react_margin_m)
     # ... growing from react_margin_m over this much arm motion from the leg's start and end

@@ -2,13 +2,12 @@
 
 import numpy as np
 import pytest
-from helpers import REPO
+from helpers import sphere_scene
 
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
 from rmini_drake.predictive.dodge import dodge_segments
 from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction
 from rmini_drake.predictive.spacetime import SpaceTimeChecker
-from rmini_drake.scenario.loader import build_planning_problem, load_scenario
 
 COARSENESS = 4.0  # as coarse as the planner samples its dodges
 START_TOOL = np.array([0.43, 0.25, 0.42])  # where the seed scenario's start pose puts the tool
@@ -16,10 +15,7 @@ START_TOOL = np.array([0.43, 0.25, 0.42])  # where the seed scenario's start pos
 
 @pytest.fixture(scope="module")
 def sphere_problem():
-    scenario = load_scenario(REPO / "scenarios" / "seed_dynamic_50.yaml",
-                             overrides={"planning.mode": "predictive", "moving_obstacles[0].shape": "sphere",
-                                        "moving_obstacles[0].size": [0.085]})
-    return build_planning_problem(scenario, parallelism=False)
+    return sphere_scene(0.085)[1]
 
 
 def _coming_at(target, *, distance_m, speed_mps, heading=(0.82, 0.28, 0.42)):

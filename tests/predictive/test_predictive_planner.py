@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from helpers import REPO
+from helpers import REPO, sphere_scene
 from pydrake.systems.analysis import Simulator
 
 from rmini_drake.modes.paper import cycle_targets
@@ -663,9 +663,7 @@ def _falling_onto(position, made_at, *, velocity=(0.0, 0.0, -0.8)):
 
 @pytest.fixture(scope="module")
 def sphere_setting():
-    scenario = load_scenario(SCENARIO, overrides={"planning.mode": "predictive", "moving_obstacles[0].shape": "sphere",
-                                                  "moving_obstacles[0].size": [0.08]})
-    return scenario, build_planning_problem(scenario, parallelism=False)
+    return sphere_scene(0.08)
 
 
 def test_a_surprise_does_not_send_the_arm_back_where_the_best_guess_has_the_obstacle_go(sphere_setting):
@@ -761,3 +759,45 @@ def test_a_parked_arm_that_the_best_guess_runs_into_dodges_a_short_way_off_its_p
         dut = _dut(sphere_setting)
         _run(dut, turning, 0.01)
         assert any("dodge" in detail for _, _, detail in dut.metrics.events) == dodged, dut.metrics.events
+
+
+def _roaming_round_the_start(tracked_s=20.0):
+    """A sphere of unknown motion (its reach a second on is metres: every leg and the parked
+    arm conflict with it) standing 0.6 m from the arm, whose sweep of the last seconds went
+    round the start pose's tool (the random waypoint tracks of r3/r4 that ran into a parked arm
+    on their first pass by it), tracked `tracked_s` without repeating."""
+    sweep = np.array([0.43, 0.25, 0.42]) + 0.3 * np.array([[1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]])
+    return ScenePrediction((ObstaclePrediction(0, True, 0.0, np.array([1.0, 0.0, 0.5]), np.zeros(3), 0.003, 2.0,
+                                               0.2, 0.2, 0.01, 3.0, sweep=sweep, tracked_s=tracked_s),))
+
+
+def test_a_parked_arm_with_no_leg_goes_to_wait_out_of_a_roaming_obstacles_sweep(sphere_setting):
+    from rmini_drake.predictive.waiting import sweep_clearance
+    _, problem = sphere_setting
+    description = problem.ik.kinematics.description
+    roams = _roaming_round_the_start()
+    dut = _dut(sphere_setting)
+    simulator = _run(dut, roams, 0.01)
+    moves = [detail for _, kind, detail in dut.metrics.events if kind == "retreat"]
+    assert len(moves) == 1 and "roaming obstacle's sweep" in moves[0], dut.metrics.events
+    assert "wait" in [kind for _, kind, _ in dut.metrics.events]  # only after a failed leg search
+    command = dut.cycle_state(simulator.get_context()).command
+    here = sweep_clearance(dut._sweep_distances, problem.start_q, roams, [0], covered=True)
+    there = sweep_clearance(dut._sweep_distances, command.final_position, roams, [0], covered=True)
+    assert here < planner_module.WAIT_SEPARATION_M <= there and there >= here + planner_module.RELOCATE_GAIN_M
+    times, q = _samples(command, 0.0, command.end_time + 0.1)
+    np.testing.assert_allclose(q[0], problem.start_q)
+    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
+    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
+    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
+    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+    assert problem.world.edge_free(problem.start_q, command.final_position)
+    # Once there it stays (searching for legs from there), not bouncing back.
+    _run(dut, roams, command.end_time + 2.5, simulator=simulator)
+    assert len([kind for _, kind, _ in dut.metrics.events if kind == "retreat"]) == 1
+    # Not roaming yet (tracked less than ROAMING_AFTER_S), or the mode's key off: the arm stays.
+    for not_moved in (_dut(sphere_setting), _dut(sphere_setting, wait_out_of_sweeps=False)):
+        prediction = _roaming_round_the_start(tracked_s=3.0) if not_moved._settings.wait_out_of_sweeps else roams
+        simulator = _run(not_moved, prediction, 0.5)
+        np.testing.assert_allclose(not_moved.cycle_state(simulator.get_context()).command.final_position,
+                                   problem.start_q)
