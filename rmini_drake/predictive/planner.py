@@ -73,6 +73,9 @@ WAIT_SEPARATION_M = 0.15
 RELOCATE_GAIN_M = 0.1
 RELOCATE_JUDGE_S = 0.05
 RELOCATE_TRIES = 5  # refuges judged at most per relocation
+# ... and measured at most this often: a sweep's cover is ~150-300 poses of the obstacle, 50 ms
+# of queries per arm pose here, and failed leg searches come every few tenths of a second.
+RELOCATE_CHECK_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -284,6 +287,7 @@ class PredictiveCyclePlanner(LeafSystem):
         self._quiet_until = -np.inf
         self._last_leg_search_s = -np.inf  # when _start_leg last searched
         self._sweep_distances = SweepDistances(checker)
+        self._last_relocation_check_s = -np.inf  # when _wait_elsewhere last measured a sweep
         self.metrics = ModeMetrics()
         self._measured = self.DeclareVectorInputPort("position_measured", 6)
         self._prediction = self.DeclareAbstractInputPort(
@@ -814,8 +818,9 @@ class PredictiveCyclePlanner(LeafSystem):
         if not self._settings.wait_out_of_sweeps or not self._refuges:
             return None
         obstacles = roaming(prediction)
-        if not obstacles:
+        if not obstacles or t - self._last_relocation_check_s < RELOCATE_CHECK_S:
             return None
+        self._last_relocation_check_s = t
         settings = self._settings
         q_here = s.command.final_position
         here = sweep_clearance(self._sweep_distances, q_here, prediction, obstacles, covered=True)
