@@ -858,7 +858,9 @@ class PredictiveCyclePlanner(LeafSystem):
             if t + self._latency(wall) > leave:
                 return None  # judged too slowly: the start it was judged for has passed
             self.metrics.retreats += 1
-            self.metrics.reaction_walls.append(wall)
+            # One decision with the search before it (not a reaction: its wall, a failed search
+            # included, must not lengthen what the next reaction assumes it will take).
+            self.metrics.replan_walls[-1] = wall
             self.metrics.events.append((t, "retreat", f"waiting out of a roaming obstacle's sweep: {here * 100:.1f} "
                                         f"cm from it here, {distance * 100:.1f} cm at refuge {i}"))
             command = JointCommandTrajectory([TimedSegment(t, leave, None, q_here)] + segments)

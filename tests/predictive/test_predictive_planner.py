@@ -781,6 +781,7 @@ def test_a_parked_arm_with_no_leg_goes_to_wait_out_of_a_roaming_obstacles_sweep(
     moves = [detail for _, kind, detail in dut.metrics.events if kind == "retreat"]
     assert len(moves) == 1 and "roaming obstacle's sweep" in moves[0], dut.metrics.events
     assert "wait" in [kind for _, kind, _ in dut.metrics.events]  # only after a failed leg search
+    assert not dut.metrics.reaction_walls  # not a reaction: what the next one assumes it takes is unchanged
     command = dut.cycle_state(simulator.get_context()).command
     here = sweep_clearance(dut._sweep_distances, problem.start_q, roams, [0], covered=True)
     there = sweep_clearance(dut._sweep_distances, command.final_position, roams, [0], covered=True)
