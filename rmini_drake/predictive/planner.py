@@ -24,7 +24,10 @@ arrival whose whole motion, the wait before it and `hold_horizon_s` of parking a
 whole period of a motion learnt periodic: `park_through_period`) keep `accept_margin_m` beyond
 the predicted occupancy is committed. A target such a motion comes back to is still visited
 between its passes when the next leg can leave it, clear, before the obstacle returns
-(`visit_between_passes`). Legs accept with a larger
+(`visit_between_passes`). When a leg start finds nothing and the arm is parked in the sweep of
+an obstacle that roams (tracked a while, no period learnt: it may turn onto the arm with no
+time to react), the arm goes to wait at a refuge out of that sweep (`wait_out_of_sweeps`,
+waiting.py). Legs accept with a larger
 margin than the re-check reacts at, so a committed leg is not replaced at once.
 
 Latency is charged: a decision made at t takes effect at t + latency (the measured wall
