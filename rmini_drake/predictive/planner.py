@@ -847,15 +847,12 @@ class PredictiveCyclePlanner(LeafSystem):
             if not world.edge_free(q_here, q):
                 continue
             segments = straight_segments([q_here, q], leave, self._full_v, self._brake_a)
-            end = segments[-1].t1 + settings.hold_horizon_s
-            go = self._concat(self._checker.hold(q_here, t, leave),
-                              self._checker.sample(JointCommandTrajectory(segments), leave, end))
+            go, stay = self._leaving_later(q_here, segments, t, leave)
             if self._checker.nominal_contact(go, prediction, t + settings.nominal_horizon_s):
                 continue
             # (Within fallback_bucket_s: a prediction that wide has both in conflict a few
             # tenths ahead, 0.29 s moving against 0.30 s staying.)
-            if self._clear_until(go, prediction) < self._clear_until(self._checker.hold(q_here, t, end),
-                                                                     prediction) - settings.fallback_bucket_s:
+            if self._clear_until(go, prediction) < self._clear_until(stay, prediction) - settings.fallback_bucket_s:
                 continue
             wall = time.perf_counter() - began
             if t + self._latency(wall) > leave:
@@ -1098,10 +1095,8 @@ class PredictiveCyclePlanner(LeafSystem):
                 leave = stop.stop_time_s + LATE_JUDGE_S
                 judging = time.perf_counter()
                 retimed = straight_segments([stop.stop_q, retreat[-1].q_hold], leave, self._full_v, self._brake_a)
-                end = retimed[-1].t1 + settings.hold_horizon_s
-                go = self._clear_until(self._concat(self._checker.hold(stop.stop_q, t, leave), self._checker.sample(
-                    JointCommandTrajectory(retimed), leave, end)), prediction)
-                stay = self._clear_until(self._checker.hold(stop.stop_q, t, end), prediction)
+                going, staying = self._leaving_later(stop.stop_q, retimed, t, leave)
+                go, stay = self._clear_until(going, prediction), self._clear_until(staying, prediction)
                 if go > stay and time.perf_counter() - judging <= LATE_JUDGE_S:
                     prefix = prefix + [TimedSegment(stop.stop_time_s, leave, None, stop.stop_q)]
                     retreat = retimed
@@ -1132,6 +1127,15 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.stops += 1
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
+
+    def _leaving_later(self, q, segments: list, t: float, leave: float):
+        """A move from rest at q judged against staying: (q held from t until `leave`, then
+        `segments` (which start there) and their end held for hold_horizon_s; q held over the
+        same span)."""
+        end = segments[-1].t1 + self._settings.hold_horizon_s
+        going = self._concat(self._checker.hold(q, t, leave),
+                             self._checker.sample(JointCommandTrajectory(segments), leave, end))
+        return going, self._checker.hold(q, t, end)
 
     def _dodge(self, stop, prediction, until_s: float):
         """dodge_segments from where the brake stops the arm (seeded by that time: deterministic)."""

@@ -6,8 +6,8 @@ random waypoint track, a wandering box) can turn at any moment, and an arm parke
 passes has a few tenths of a second of warning after the turn: less than the arm needs to
 move out of the way (from rest at 3 rad/s^2 a link moves ~2 cm in 0.2 s). The one defence
 is not to wait where it goes. Its sweep (SWEEP_POINTS cells it visited lately, from the
-estimator's measurements only) tells where that is: a pose whose arm keeps far from every
-one of them is where a waiting arm is least likely to be run into.
+estimator's measurements only) and the box between them (sweep_cover) tell where that is: a
+pose whose arm keeps far from all of it is where a waiting arm is least likely to be run into.
 """
 
 from __future__ import annotations
