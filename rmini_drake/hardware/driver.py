@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import select
 import signal
+import sys
 import time
 from collections import deque
 from dataclasses import dataclass, field
@@ -46,6 +47,8 @@ from rmini_drake.lcm_conventions import (
     COMMAND_CHANNEL,
     DEFAULT_LCM_URL,
     DIAG_CHANNEL,
+    LATCHED_FAULTS,
+    LINK_FAULTS,
     RESET_CHANNEL,
     STATUS_CHANNEL,
     DriverFault,
@@ -59,6 +62,13 @@ STATUS_WIRE_BYTES = PAYLOAD_LENGTH[MsgType.STATUS] + 2
 # one waits is dropped) and HandleSubscriptions(timeout) holds the GIL while it blocks, so
 # the loop polls LCM without blocking at least this often.
 LCM_POLL_PERIOD = 0.001
+# Faults the log names when they appear and clear (the start-up guard and a stale command are
+# ordinary states the status already tells, not faults).
+LOGGED_FAULTS = LATCHED_FAULTS | LINK_FAULTS | DriverFault.BAD_COMMAND | DriverFault.RESET_PENDING
+
+
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
 
 
 def _knob(default, help: str, *, group: str = "", kind=None):
@@ -132,8 +142,9 @@ class RateMeter:
 class Driver:
     """The bridge. `run()` returns when stopped by a signal or after `duration`."""
 
-    def __init__(self, config: DriverConfig, lcm, link: ArmLink):
+    def __init__(self, config: DriverConfig, lcm, link: ArmLink, log=_stderr):
         self.config = config
+        self.log = log
         self.lcm = lcm
         self.link = link
         description = load_robot_description()
@@ -153,6 +164,8 @@ class Driver:
         self._last_diag = self._last_status_published = -1e9
         self._robot_utime = 0
         self._link_faults = 0
+        self._logged_faults = 0
+        self._started = time.monotonic()
         self._velocity = np.zeros(6)
         lcm.Subscribe(config.command_channel, self._on_command)
         lcm.Subscribe(config.reset_channel, self._on_reset)
@@ -261,6 +274,26 @@ class Driver:
         if now - self._last_diag >= 0.1:
             self._last_diag = now
             self._publish_diag(now)
+        self._log_fault_changes(now)
+
+    def _log_fault_changes(self, now: float) -> None:
+        """One line when a fault appears or clears, naming it and, where known, why."""
+        bits = self.fault_bits(now) & LOGGED_FAULTS
+        raised, cleared = bits & ~self._logged_faults, self._logged_faults & ~bits
+        self._logged_faults = bits
+        for change, verb in ((raised, "fault"), (cleared, "cleared")):
+            if not change:
+                continue
+            why = []
+            if verb == "fault" and change & DriverFault.JUMP and self.safety.jump_detail:
+                why.append(self.safety.jump_detail)
+            if verb == "fault" and change & DriverFault.ARM_SILENT and self.link.last_status_at is not None:
+                why.append(f"no valid STATUS for {1e3 * (now - self.link.last_status_at):.0f} ms")
+            if verb == "fault" and change & DriverFault.ARM_FAULT:
+                why.append(f"arm fault bits 0x{self.safety.arm_faults:x}")
+            names = "|".join(flag.name for flag in DriverFault if change & flag)
+            self.log(f"rmini driver: {now - self._started:.3f} s: {verb} {names}"
+                     + (f" ({'; '.join(why)})" if why else ""))
 
     # -- publishing -------------------------------------------------------------------------------
 

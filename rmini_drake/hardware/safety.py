@@ -88,6 +88,7 @@ class SafetyFilter:
         self.arm_faults = 0
         self.first_status_at: float | None = None
         self.jump_latched = False
+        self.jump_detail = ""  # why the latch was set, for the driver's log
         self.bad_command = False
         self.tracking = False
         self._latest: _Command | None = None
@@ -125,7 +126,11 @@ class SafetyFilter:
         clamped = np.clip(q, self._lower, self._upper)
         if np.any(clamped != q):
             self.counters.commands_clamped += 1
-        if np.max(np.abs(clamped - self.measured)) > self.config.jump_threshold:
+        distance = np.abs(clamped - self.measured)
+        if np.max(distance) > self.config.jump_threshold:
+            joint = int(np.argmax(distance))
+            self.jump_detail = (f"joint {joint + 1} commanded {distance[joint]:.3f} rad from the measured pose "
+                                f"(limit {self.config.jump_threshold:g})")
             self.jump_latched = True
             self._latest = None
             return self._reject("jump")

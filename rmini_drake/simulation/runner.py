@@ -26,8 +26,10 @@ from rmini_drake.lcm_conventions import STATION_FAULT_NONE, STATION_FAULT_STALE
 from rmini_drake.planning.motion_planner import seed_ompl
 from rmini_drake.planning.start_state import escape_path
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
+from rmini_drake.simulation import realtime_pacing
 from rmini_drake.simulation.collision_cause import collision_cause
 from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
+from rmini_drake.simulation.realtime_pacing import NoCatchUp
 from rmini_drake.simulation.run_outputs import write_events, write_joint_plot, write_timeseries
 from rmini_drake.station import make_station
 
@@ -104,7 +106,8 @@ def _fault_text(code: float) -> str | None:
         return None
     if code == STATION_FAULT_STALE:
         return "arm status went stale (driver, serial link or arm lost): commands stopped, the driver holds the arm"
-    return "the driver reported a fault (robot_mode not idle/move): commands stopped, the arm holds"
+    return ("the driver reported a fault (robot_mode not idle/move; its log names which): commands stopped, "
+            "the arm holds")
 
 
 def _fmt_ms(value):
@@ -117,6 +120,7 @@ class _Built:
     problem: object
     realtime_rate: float
     setup_s: float
+    hardware: bool = False
 
 
 @dataclass
@@ -155,7 +159,7 @@ def build(scenario: LoadedScenario, *, seed: int, meshcat: Meshcat | None, hardw
     first_target, escape = _start(problem, station)
     sim = build_simulation(scenario, problem, station=station, first_target=first_target, start_path=escape)
     sim.meshcat = meshcat
-    return _Built(sim, problem, 1.0 if hardware else realtime_rate, time.perf_counter() - began)
+    return _Built(sim, problem, 1.0 if hardware else realtime_rate, time.perf_counter() - began, hardware)
 
 
 def run(built: _Built, *, progress: bool) -> _Ran:
@@ -184,14 +188,21 @@ def run(built: _Built, *, progress: bool) -> _Ran:
     end = spec.duration_s
     bar = tqdm(total=round(end, 3), desc=spec.name, unit="sim s", disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s [{elapsed}<{remaining}]")
+    pacing = NoCatchUp(simulator, rate=built.realtime_rate) if built.hardware else None
+    chunk = realtime_pacing.CHUNK_S if built.hardware else CHUNK_S
     t = 0.0
     while t < end - 1e-9:
-        t = min(end, t + CHUNK_S)
-        status = simulator.AdvanceTo(t)
-        bar.update(CHUNK_S if t < end else end - bar.n)
+        step_end = min(end, t + chunk)
+        status = simulator.AdvanceTo(step_end)
+        bar.update(step_end - t)
+        t = step_end
+        if pacing is not None:
+            pacing.after_chunk()
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             break
     bar.close()
+    if pacing is not None and pacing.summary():
+        print(pacing.summary(), file=sys.stderr)
     fault_code = float(fault_port.Eval(sim.station.GetMyContextFromRoot(context))[0])
     return _Ran(context, time.perf_counter() - began, fault_code)
 

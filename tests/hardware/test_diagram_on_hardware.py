@@ -4,12 +4,16 @@ simulation, with the hardware station swapped in."""
 
 import csv
 import json
+import signal
 import time
 
 import numpy as np
 import pytest
 from harness import PYTHON, ManagedProcess, mode_is
 from helpers import REPO as REPO_ROOT
+
+from rmini_drake.hardware import lcm_bridge
+from rmini_drake.lcm_conventions import COMMAND_CHANNEL
 
 SCENARIO = REPO_ROOT / "scenarios" / "hardware_benchmark.yaml"
 FAST_GUARD = ("--startup-guard", "0.2")
@@ -138,3 +142,40 @@ def test_an_lcm_url_the_driver_cannot_use_is_a_located_error(tmp_path):
                              str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and "memq.yaml: hardware.lcm_url" in result.stderr
     assert "only inside one process" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_diagram_stalled_mid_leg_pauses_its_clock_instead_of_rushing_the_arm(procs, lcm_url, start_joints,
+                                                                                tmp_path):
+    # Before realtime_pacing.NoCatchUp, the Simulator made up a stall as fast as it could run:
+    # the commands on the wire outran the plan (and once, 0.305 rad from the arm, latched JUMP).
+    arm = procs.emulator(f"--initial-pose={start_joints}")
+    driver = procs.driver(arm.path, lcm_url, *FAST_GUARD)
+    wire = []  # (wall time, commanded positions) as the driver hears them
+    listener = lcm_bridge.open_lcm(lcm_url)
+    listener.Subscribe(COMMAND_CHANNEL, lambda data: wire.append(
+        (time.monotonic(), np.array(lcm_bridge.decode_command(data).positions))))
+    out = tmp_path / "hw"
+    began = time.monotonic()
+    diagram = _diagram(procs, lcm_url, out, 10)
+    assert arm.wait_for_event(mode_is("tracking"), timeout=60, after=began) is not None
+    stall_at = time.monotonic() + 3.0  # mid-leg (unpaced, this stall latched JUMP in 2 of 2 runs)
+    while diagram.alive():
+        listener.HandleSubscriptions(5)
+        if stall_at is not None and time.monotonic() >= stall_at:
+            diagram.proc.send_signal(signal.SIGSTOP)
+            time.sleep(0.5)
+            diagram.proc.send_signal(signal.SIGCONT)
+            stall_at = None
+    assert diagram.wait(timeout=5) == 0, (diagram.stderr[-5:], driver.stderr[-5:])
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["station_fault"] is None and not summary["collided"]
+    assert not any("JUMP" in line for line in driver.stderr), driver.stderr
+    t, cmd, _ = _rows(out)
+    planned = np.max(np.abs(np.diff(cmd, axis=0)) / np.diff(t)[:, None], axis=0)  # per joint, in sim time
+    fastest = np.zeros(6)
+    for i, (t0, q0) in enumerate(wire):  # the wire, over windows of at least 0.2 s of wall time
+        later = next(((t1, q1) for t1, q1 in wire[i:] if t1 - t0 >= 0.2), None)
+        if later is not None:
+            fastest = np.maximum(fastest, np.abs(later[1] - q0) / (later[0] - t0))
+    assert np.all(fastest <= 1.2 * planned + 0.02), (fastest, planned)
+    assert any("behind real time" in line for line in diagram.stderr)

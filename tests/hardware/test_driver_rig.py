@@ -5,6 +5,7 @@ this machine's scheduler noise (a bare 10 ms sleep loop here sees 50-100 ms stal
 then); the measured values are in the assertion messages.
 """
 
+import re
 import time
 
 import numpy as np
@@ -96,8 +97,16 @@ def test_each_step_is_limited_to_velocity_limit_times_period(make_rig, descripti
     ramp = arrived[0] - moving[0][0]
     v_max = description.velocity_limits[joint]
     assert ramp >= step / v_max - 0.03, f"the target ramped in {ramp:.3f} s"
-    for (t0, d0), (t1, d1) in zip(moving, moving[1:]):
-        assert d1 - d0 <= v_max * max(t1 - t0, 0.0) + v_max * 0.01 + 1e-6
+    # Each control tick moves the target by at most v_max x period, a full step while the goal is
+    # farther. Statuses sample those ticks at the arm's pace (a late one covers two ticks), so
+    # every increment short of the goal is a whole number of full steps; the ramp's duration
+    # above bounds how many ticks there were. (Comparing increments with the arm's own status
+    # intervals instead flaked under load: 2 ticks acknowledged 8.9 ms apart.)
+    full_step = v_max * 0.01  # the driver's default 100 Hz
+    for (_, d0), (_, d1) in zip(moving, moving[1:]):
+        if d1 < step - 1e-6:
+            steps = (d1 - d0) / full_step
+            assert abs(steps - round(steps)) < 1e-3, f"a {d1 - d0:.6f} rad increment is not whole steps"
 
 
 def test_a_half_radian_jump_is_rejected_and_latched_until_a_reset_at_the_current_pose(make_rig):
@@ -121,6 +130,9 @@ def test_a_half_radian_jump_is_rejected_and_latched_until_a_reset_at_the_current
     assert peer.wait_for_status(mode(RobotMode.kIdle), timeout=2.0) is not None
     assert peer.wait_for_status(lambda s: abs(s.joint_position[2] - small[2]) < 2e-3, timeout=3.0,
                                 command=small) is not None
+    log = "\n".join(rig.driver.stderr)  # the driver's log says what latched, and why, and when it cleared
+    assert re.search(r"s: fault JUMP \(joint 3 commanded 0\.(49|50)\d rad from the measured pose", log), log
+    assert "cleared JUMP" in log, log
 
 
 def test_a_command_with_the_wrong_joint_count_is_counted_and_flagged(make_rig):
