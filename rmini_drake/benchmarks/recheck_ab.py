@@ -11,7 +11,8 @@ planner keeps one per committed command): `recheck_coarseness` 1 with near misse
 the command's end and every sample checked (the command sampled as a leg is accepted: the
 behaviour before 873aaab), the default resolution so (before 8df1bdd), near misses refined
 only within the reaction horizon but every sample beyond it checked (8df1bdd), the default
-(every `recheck_far_stride`-th sample beyond the horizon), and the first again (the floor of
+but with one distance kept per held pose (before the pose stacks of spacetime.POSE_CACHE_ENTRIES),
+the default (every `recheck_far_stride`-th sample beyond the horizon), and the first again (the floor of
 the agreement figures, and of the timing noise). Prints and writes (`--output`, default results/bench_recheck) wall
 time per re-check (median, p95, p99), distance queries (median, p95, total), how often each
 variant's answer (a conflict, or clear) is the first's, how often it reacts when the first
@@ -35,12 +36,14 @@ import time
 import numpy as np
 
 from rmini_drake.benchmarks.replay_cli import build_predictive_run, replay_main
+from rmini_drake.predictive import spacetime
 from rmini_drake.simulation import runner
 
 BASELINE = "as accepted, refined to the end (recheck_coarseness 1)"
 REFINED_TO_THE_END = "default resolution, refined to the end"
 EVERY_FAR_SAMPLE = "default resolution, refined within the horizon, every sample beyond it"
 REPEAT = "as accepted, refined to the end, again (the floor)"
+ONE_PER_POSE = "default, but one distance kept per held pose (before the pose stacks)"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,9 +68,10 @@ def _record(planner) -> list[_Recheck]:
 class _Variant:
     """One variant's settings and its own re-check cache (swapped into the planner to replay)."""
 
-    def __init__(self, settings, *, refine_to_the_end: bool):
+    def __init__(self, settings, *, refine_to_the_end: bool, pose_entries: int | None = None):
         self.settings = settings
         self.refine_to_the_end = refine_to_the_end  # near misses beyond the reaction horizon refined too
+        self.pose_entries = pose_entries  # distances kept per held pose (None: spacetime's default)
         self.cache = (None, None, {})  # (command, its samples, distances), as the planner keeps them
         self.walls, self.queries, self.answers, self.decisions = [], [], [], []
 
@@ -80,11 +84,15 @@ class _Variant:
             first_conflict = checker.first_conflict
             checker.first_conflict = lambda *a, **k: first_conflict(*a, **dict(k, refine_until=np.inf)) \
                 if "depth" not in k else first_conflict(*a, **k)
+        entries = spacetime.POSE_CACHE_ENTRIES
+        if self.pose_entries is not None:
+            spacetime.POSE_CACHE_ENTRIES = self.pose_entries
         began = time.perf_counter()
         try:
             conflict = planner._check_rest(recheck.t, recheck.command, recheck.prediction)
         finally:
             self.walls.append(time.perf_counter() - began)
+            spacetime.POSE_CACHE_ENTRIES = entries
             if self.refine_to_the_end:
                 del checker.first_conflict  # the class's method again
         self.queries.append(checker.queries - queries)
@@ -107,6 +115,7 @@ def run(scenario_path: str, overrides: dict, *, duration: float | None, seed: in
     variants = {BASELINE: _Variant(accepted, refine_to_the_end=True),
                 REFINED_TO_THE_END: _Variant(every, refine_to_the_end=True),
                 EVERY_FAR_SAMPLE: _Variant(every, refine_to_the_end=False),
+                ONE_PER_POSE: _Variant(default, refine_to_the_end=False, pose_entries=1),
                 f"default (recheck_coarseness {default.recheck_coarseness:g}, near misses refined within "
                 f"{default.react_horizon_s:g} s, every {default.recheck_far_stride}th sample beyond it)":
                     _Variant(default, refine_to_the_end=False),

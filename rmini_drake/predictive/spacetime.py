@@ -16,6 +16,7 @@ start delay), d(q, c') >= d(q, c) - |c' - c| certifies many samples without a qu
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,11 @@ MAX_REFINEMENTS = 2
 # No motion the mode checks is longer (a leg, a wait, a period of parking): a longer span is a
 # bug upstream, and sampling it at >= 1 ms steps would fill memory rather than fail.
 MAX_SAMPLED_SPAN_S = 3600.0
+# Distances kept for a pose many samples share (a parked arm, the hold after a command): the
+# re-check's hold window slides 20 ms a tick, so earlier ticks' entries bound most of this
+# tick's samples. Measured (recheck_ab, the 60 s demo run, 2,647 re-checks): keeping only the
+# last, p95 10 queries and 10,885 in all; 128, p95 4 and 6,554, the same answers.
+POSE_CACHE_ENTRIES = 128
 
 
 def _check_span(what: str, t0: float, t1: float) -> None:
@@ -166,15 +172,46 @@ class SpaceTimeChecker:
 
     @staticmethod
     def _cache_certified(cache: dict, keys: list, centres: np.ndarray, needed: np.ndarray, seen: np.ndarray):
-        """Per sample: a cached distance (same joints, other obstacle centres) proves it clear."""
-        held = [i for i, key in enumerate(keys) if key in cache]
+        """Per sample: a cached distance (same joints, other obstacle centres) proves it clear.
+        A key shared by many samples (one pose held) keeps a stack of distances: each obstacle's
+        bound is the best over the stack, d(q, c') >= max_e (d_e - |c' - c_e|)."""
+        single, stacked = [], {}
+        for i, key in enumerate(keys):
+            entry = cache.get(key)
+            if entry is None:
+                continue
+            if entry[0].ndim == 2:
+                single.append(i)
+            else:
+                stacked.setdefault(key, []).append(i)
         certified = np.zeros(len(keys), dtype=bool)
-        if held:
-            ref_c = np.array([cache[keys[i]][0] for i in held])
-            ref_d = np.array([cache[keys[i]][1] for i in held])
-            bound = ref_d - np.linalg.norm(centres[held] - ref_c, axis=2)  # NaN (fails) where either is unseen
-            certified[held] = np.all(~seen[held] | (bound >= needed[held]), axis=1)
+        if single:
+            ref_c = np.array([cache[keys[i]][0] for i in single])
+            ref_d = np.array([cache[keys[i]][1] for i in single])
+            bound = ref_d - np.linalg.norm(centres[single] - ref_c, axis=2)  # NaN (fails) where either is unseen
+            certified[single] = np.all(~seen[single] | (bound >= needed[single]), axis=1)
+        for key, rows in stacked.items():
+            ref_c, ref_d = cache[key]  # (entries, obstacles, 3), (entries, obstacles)
+            moved = centres[rows][:, None] - ref_c[None]
+            bounds = ref_d[None] - np.sqrt(np.add.reduce(moved * moved, axis=3))
+            bound = np.max(np.where(np.isnan(bounds), -np.inf, bounds), axis=1)  # unseen: no proof
+            certified[rows] = np.all(~seen[rows] | (bound >= needed[rows]), axis=1)
         return certified
+
+    @staticmethod
+    def _remember(cache: dict, key, centres_row: np.ndarray, d: np.ndarray, shared: bool) -> None:
+        """Keeps a measured distance: the latest for a sample's own key, a bounded stack for a key
+        many samples share (a held pose, whose samples next tick lie between this tick's)."""
+        if not shared:
+            cache[key] = (centres_row, d)
+            return
+        entry = cache.get(key)
+        if entry is None or entry[0].ndim == 2:
+            cache[key] = (centres_row[None].copy(), d[None].copy())
+            return
+        keep = max(0, len(entry[0]) - (POSE_CACHE_ENTRIES - 1))  # the newest, POSE_CACHE_ENTRIES in all
+        cache[key] = (np.concatenate([entry[0][keep:], centres_row[None]]),
+                      np.concatenate([entry[1][keep:], d[None]]))
 
     def first_conflict(self, motion: SampledMotion, prediction: ScenePrediction, margin_m,
                        cache: dict | None = None, order: list[int] | None = None, depth: int = 0,
@@ -205,6 +242,7 @@ class SpaceTimeChecker:
             keys = [("at_rest", motion.qs[0].tobytes())] * n
             cache = {} if cache is None else cache
         keys = list(range(n)) if keys is None else keys
+        shared_keys = {key for key, count in Counter(keys).items() if count > 1} if cache is not None else set()
         seen = ~np.isnan(centres[:, :, 0])
         # Samples with nothing to check, or proved clear by a cached distance, are skipped at once.
         skip = ~np.any(seen & np.isfinite(needed), axis=1)
@@ -233,7 +271,7 @@ class SpaceTimeChecker:
             d = self._query(motion.qs[k], centres[k])
             reference = (motion.qs[k], centres[k], d)
             if cache is not None:
-                cache[key] = (centres[k], d)
+                self._remember(cache, key, centres[k], d, key in shared_keys)
             slack = np.where(seen[k], d - needed[k], np.inf)
             j = int(np.argmin(slack))
             if slack[j] < 0:

@@ -7,9 +7,10 @@ import pytest
 
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory
 from rmini_drake.planning.world import CollisionSettings, PlacedObstacle, PlanningWorld
+from rmini_drake.predictive import spacetime
 from rmini_drake.predictive.prediction import ObstaclePrediction, ScenePrediction, Trend
 from rmini_drake.predictive.reactions import straight_segments
-from rmini_drake.predictive.spacetime import MAX_SAMPLE_DT_S, SpaceTimeChecker
+from rmini_drake.predictive.spacetime import MAX_SAMPLE_DT_S, POSE_CACHE_ENTRIES, SpaceTimeChecker
 from rmini_drake.scene import ShapeSpec
 from rmini_drake.systems.collision_monitor import ObstacleDistances
 
@@ -176,6 +177,27 @@ def test_cache_and_shift_give_the_same_conflict_as_a_fresh_check(dut):
     later = hold.shifted(0.5)  # the hold started 0.5 s later: 0.5 s more of the approach
     assert dut.first_conflict(later, APPROACHING, MARGIN_M, cache=cache) == \
         dut.first_conflict(later, APPROACHING, MARGIN_M)
+
+
+@pytest.mark.parametrize("x", [0.5, 0.58])  # 0.5: a conflict late in the hold; 0.58: a near miss, clear
+def test_a_held_pose_keeps_a_stack_of_distances_so_a_sliding_hold_needs_fewer_queries(world, monkeypatch, x):
+    # The re-check's hold window slides 20 ms a tick while an obstacle passes close to the pose.
+    passing = _prediction([x, -0.8, 0.5], [0.0, 0.4, 0.0])
+    holds = [(0.02 * i, 0.02 * i + 2.0) for i in range(25)]
+    fresh = [SpaceTimeChecker(world).first_conflict(SpaceTimeChecker(world).hold(HOME, *h), passing, MARGIN_M)
+             for h in holds]
+
+    def ticks(entries):
+        monkeypatch.setattr(spacetime, "POSE_CACHE_ENTRIES", entries)
+        dut, cache = SpaceTimeChecker(world), {}
+        answers = [dut.first_conflict(dut.hold(HOME, *h), passing, MARGIN_M, cache=cache) for h in holds]
+        return dut.queries, answers
+
+    stacked_queries, stacked = ticks(POSE_CACHE_ENTRIES)
+    last_only_queries, last_only = ticks(1)
+    assert stacked == fresh == last_only  # the same answers, conflicts included
+    assert (fresh[0] is None) == (x > 0.55)
+    assert stacked_queries < 0.7 * last_only_queries, (stacked_queries, last_only_queries)
 
 
 def test_order_tries_the_given_samples_first(dut):
