@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rmini_drake.errors import RminiUserError
-from rmini_drake.hardware import lcm_bridge
+from rmini_drake.hardware import lcm_bridge, realtime
 from rmini_drake.hardware.arm_link import ArmLink
 from rmini_drake.hardware.protocol import (
     PAYLOAD_LENGTH,
@@ -99,9 +99,11 @@ class DriverConfig:
     max_link_latency: float = _knob(0.1, "link too slow when a command is unacknowledged this long [s]",
                                     group="safety")
     connect_timeout: float = _knob(3.0, "how long to wait for the arm's first reply [s]")
+    realtime: str = _knob("try", "SCHED_FIFO scheduling: try (where permitted), require, off")
     duration: float | None = _knob(None, "exit after this many seconds", kind=float)
 
     def check(self) -> None:
+        realtime.check_policy(self.realtime)
         baud_constant(self.baud)
         lcm_bridge.validate_lcm_url(self.lcm_url)
         if not 10.0 <= self.rate <= 1000.0:
@@ -372,8 +374,13 @@ def connect(config: DriverConfig):
 
 def run_driver(config: DriverConfig, announce=print) -> int:
     lcm, link, info = connect(config)
+    try:
+        scheduling = realtime.request_realtime(config.realtime)
+    except BaseException:
+        link.close()
+        raise
     announce(f"rmini driver: {config.port} at {config.baud} baud, arm firmware {info.firmware!r} "
              f"(protocol {info.protocol_version}, {info.num_joints} joints, watchdog {info.watchdog_ms} ms"
              f"{', encoderless' if info.capabilities & 1 else ''}); LCM {config.lcm_url}: "
-             f"{config.command_channel} -> arm -> {config.status_channel} at {config.rate:g} Hz")
+             f"{config.command_channel} -> arm -> {config.status_channel} at {config.rate:g} Hz; {scheduling}")
     return Driver(config, lcm, link).run()
