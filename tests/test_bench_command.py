@@ -131,7 +131,7 @@ def test_check_cost_measures_both_certificates_and_they_agree():
 
 def test_recheck_ab_replays_every_recheck_of_a_run_in_each_variant():
     # The cylinder entering at 1 s: a 3 s predictive run re-checks its legs against it.
-    from rmini_drake.benchmarks.recheck_ab import BASELINE, EVERY_FAR_SAMPLE, REFINED_TO_THE_END, REPEAT
+    from rmini_drake.benchmarks.recheck_ab import BASELINE, EVERY_FAR_SAMPLE, ONE_PER_POSE, REFINED_TO_THE_END, REPEAT
     from rmini_drake.benchmarks.recheck_ab import run as replay_rechecks
     from rmini_drake.planning import motion_planner
     out = replay_rechecks(str(REPO / "scenarios" / "seed_dynamic_50.yaml"),
@@ -140,11 +140,12 @@ def test_recheck_ab_replays_every_recheck_of_a_run_in_each_variant():
     n = out["rechecks"]
     assert n >= 50 and out["simulated_s"] == pytest.approx(3.0)
     variants = out["variants"]
-    assert set(variants) >= {BASELINE, REFINED_TO_THE_END, EVERY_FAR_SAMPLE, REPEAT} and len(variants) == 5
+    named = {BASELINE, REFINED_TO_THE_END, EVERY_FAR_SAMPLE, REPEAT, ONE_PER_POSE}
+    assert set(variants) >= named and len(variants) == 6
     # The same inputs and a cache of its own: the repeat answers as the first did, every time.
     assert variants[REPEAT]["same_answer_as_baseline"] == n
     assert variants[REPEAT]["total_queries"] == variants[BASELINE]["total_queries"]
-    default = next(v for k, v in variants.items() if k not in (BASELINE, REFINED_TO_THE_END, EVERY_FAR_SAMPLE, REPEAT))
+    default = next(v for k, v in variants.items() if k not in named)
     assert default["recheck_coarseness"] < 1.0 and not default["refined_to_the_end"] and default["far_stride"] > 1
     # Both resolutions sound; they may differ only on near misses, at the edge of the react margin.
     assert default["same_decision_as_baseline"] >= 0.9 * n
@@ -155,3 +156,9 @@ def test_recheck_ab_replays_every_recheck_of_a_run_in_each_variant():
     # Fewer samples beyond it: the same reactions but where the last sample within the horizon
     # now neighbours a farther one (its allowance larger).
     assert default["same_reaction_time_as_refined_to_the_end"] >= 0.97 * n
+    # A held pose's stack of distances only proves more samples clear without a query: the
+    # same answers as one distance per pose, for no more queries.
+    one = variants[ONE_PER_POSE]
+    assert one["same_answer_as_baseline"] == default["same_answer_as_baseline"]
+    assert one["same_reaction_time_as_refined_to_the_end"] == default["same_reaction_time_as_refined_to_the_end"]
+    assert default["total_queries"] <= one["total_queries"]
