@@ -1,5 +1,6 @@
 """Writes a held-out battery drawn at random: scenarios/r3_*.yaml and predictive_random3.yaml
-(seed 2027), or r4_* and predictive_random4.yaml (seed 2028).
+(seed 2027), r4_* and predictive_random4.yaml (seed 2028), or r5_* and predictive_random5.yaml
+(seed 2029).
 
 The first two batteries were motions a person chose; this one is drawn from a stated
 distribution, so nobody picked where the obstacles go. Written on 2026-12-20 before
@@ -21,6 +22,7 @@ joint-space crossing between them, so such a contact can be told from a predicti
 
     .venv/bin/python tools/random_motions.py scenarios             # r3, seed 2027
     .venv/bin/python tools/random_motions.py scenarios 2028 r4     # r4 (drawn 2026-12-23)
+    .venv/bin/python tools/random_motions.py scenarios 2029 r5     # r5 (drawn 2026-12-24, after the code was frozen)
 """
 
 import os
