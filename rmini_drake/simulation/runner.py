@@ -26,9 +26,9 @@ from rmini_drake.lcm_conventions import STATION_FAULT_NONE, STATION_FAULT_STALE
 from rmini_drake.planning.motion_planner import seed_ompl
 from rmini_drake.planning.start_state import escape_path
 from rmini_drake.scenario.loader import LoadedScenario, build_planning_problem
-from rmini_drake.simulation import realtime_pacing
 from rmini_drake.simulation.collision_cause import collision_cause
 from rmini_drake.simulation.diagram_builder import SimulationDiagram, build_simulation
+from rmini_drake.simulation.realtime_pacing import CHUNK_S as PACED_CHUNK_S
 from rmini_drake.simulation.realtime_pacing import NoCatchUp
 from rmini_drake.simulation.run_outputs import write_events, write_joint_plot, write_timeseries
 from rmini_drake.station import make_station
@@ -189,7 +189,7 @@ def run(built: _Built, *, progress: bool) -> _Ran:
     bar = tqdm(total=round(end, 3), desc=spec.name, unit="sim s", disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s [{elapsed}<{remaining}]")
     pacing = NoCatchUp(simulator, rate=built.realtime_rate) if built.hardware else None
-    chunk = realtime_pacing.CHUNK_S if built.hardware else CHUNK_S
+    chunk = PACED_CHUNK_S if built.hardware else CHUNK_S
     t = 0.0
     while t < end - 1e-9:
         step_end = min(end, t + chunk)
@@ -201,8 +201,9 @@ def run(built: _Built, *, progress: bool) -> _Ran:
         if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             break
     bar.close()
-    if pacing is not None and pacing.summary():
-        print(pacing.summary(), file=sys.stderr)
+    paused = pacing.summary() if pacing is not None else None
+    if paused:
+        print(paused, file=sys.stderr)
     fault_code = float(fault_port.Eval(sim.station.GetMyContextFromRoot(context))[0])
     return _Ran(context, time.perf_counter() - began, fault_code)
 
