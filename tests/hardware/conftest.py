@@ -2,6 +2,27 @@
 
 import pytest
 from harness import LcmPeer, ProcessGroup, ensure_multicast_route, unique_lcm_url
+from host_stalls import PLUGIN_NAME, RERUN_CONDITION, HostStallWatch
+
+RERUNS_AFTER_A_HOST_STALL = 2
+RERUN_DELAY_S = 5.0  # a disturbance of the host tends to last a while
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests that start real processes may be re-run, but only after a host stall (host_stalls.py)."""
+    timed = [item for item in items if "procs" in getattr(item, "fixturenames", ())]
+    if not timed or config.pluginmanager.getplugin(PLUGIN_NAME) is not None:
+        return
+    config.pluginmanager.register(HostStallWatch(), PLUGIN_NAME)
+    for item in timed:
+        item.add_marker(pytest.mark.flaky(reruns=RERUNS_AFTER_A_HOST_STALL, reruns_delay=RERUN_DELAY_S,
+                                          condition=RERUN_CONDITION))
+
+
+def pytest_unconfigure(config):
+    watch = config.pluginmanager.getplugin(PLUGIN_NAME)
+    if watch is not None:
+        watch.stop()
 
 
 @pytest.fixture(scope="session")
