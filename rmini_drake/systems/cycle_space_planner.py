@@ -27,6 +27,8 @@ from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSeg
 from rmini_drake.planning.motion_planner import MotionPlanner
 from rmini_drake.systems.moving_obstacle import unpack_state
 
+TIMED_PATHS = 128  # LegPlanner.time_path remembers this many timings
+
 
 @dataclass(frozen=True)
 class LegRecord:
@@ -70,11 +72,30 @@ class LegPlanner:
         self.plant = plant
         self.velocity_limit = np.asarray(velocity_limit, dtype=float)
         self.acceleration_limit = np.asarray(acceleration_limit, dtype=float)
+        self._timings: dict = {}  # (t0, waypoints) -> LegTiming or the RuntimeError it raised
 
     def time_path(self, waypoints, t0: float):
-        """A path timed from rest at t0 (a straight two-point path needs no collision re-check)."""
-        return time_leg(np.asarray(waypoints), t0, plant=self.plant, velocity_limit=self.velocity_limit,
-                        acceleration_limit=self.acceleration_limit, world=self.planner.world)
+        """A path timed from rest at t0 (a straight two-point path needs no collision re-check).
+
+        Remembered per (t0, waypoints), the TIMED_PATHS newest: the predictive mode re-plans
+        its routes whenever the obstacles' placement changes, often to the very same path (a
+        straight leg where the grown obstacle is not in the way), and timing it again cost
+        0.1-0.17 s each, charged as latency (one 30 s run timed one path 50 times). Toppra is
+        deterministic, so the answer is the same; a failure is remembered as well."""
+        waypoints = np.asarray(waypoints, dtype=float)
+        key = (float(t0), waypoints.shape, waypoints.tobytes())
+        if key not in self._timings:
+            if len(self._timings) >= TIMED_PATHS:
+                self._timings.pop(next(iter(self._timings)))
+            try:
+                self._timings[key] = time_leg(waypoints, t0, plant=self.plant, velocity_limit=self.velocity_limit,
+                                              acceleration_limit=self.acceleration_limit, world=self.planner.world)
+            except RuntimeError as error:
+                self._timings[key] = error
+        timing = self._timings[key]
+        if isinstance(timing, RuntimeError):
+            raise RuntimeError(str(timing))
+        return dataclasses.replace(timing, trajectory=list(timing.trajectory))  # the caller's own list
 
     def plan(self, q_start, target, snapshot, t_effective: float):
         result = self.planner.plan(q_start, target, snapshot)

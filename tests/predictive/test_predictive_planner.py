@@ -802,3 +802,23 @@ def test_a_parked_arm_with_no_leg_goes_to_wait_out_of_a_roaming_obstacles_sweep(
         simulator = _run(not_moved, prediction, 0.5)
         np.testing.assert_allclose(not_moved.cycle_state(simulator.get_context()).command.final_position,
                                    problem.start_q)
+
+
+def test_a_path_timed_again_is_remembered_not_re_timed(setting, monkeypatch):
+    from rmini_drake.systems import cycle_space_planner
+    scenario, problem = setting
+    legs = make_predictive_leg_planner(scenario, problem)
+    calls = []
+    real = cycle_space_planner.time_leg
+    monkeypatch.setattr(cycle_space_planner, "time_leg", lambda *a, **k: calls.append(a[1]) or real(*a, **k))
+    path = np.array([problem.start_q, problem.goal_q])
+    first = legs.time_path(path, 0.0)
+    again = legs.time_path(path.copy(), 0.0)
+    assert calls == [0.0]  # timed once
+    assert again.duration_s == first.duration_s and again.trajectory[0].trajectory is first.trajectory[0].trajectory
+    again.trajectory.append("a caller's own list")
+    assert len(legs.time_path(path, 0.0).trajectory) == len(first.trajectory)
+    later = legs.time_path(path, 1.0)  # another start time is its own timing
+    assert calls == [0.0, 1.0] and later.trajectory[0].t0 == pytest.approx(1.0)
+    other = legs.time_path(np.array([problem.start_q, (problem.start_q + problem.goal_q) / 2]), 0.0)
+    assert len(calls) == 3 and other.duration_s < first.duration_s
