@@ -15,7 +15,6 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
 from host_stalls import STALL_S, HostStallWatch
 
 HERE = Path(__file__).parent
@@ -92,8 +91,6 @@ def test_only_a_failure_during_a_host_stall_is_run_again(tmp_path):
                           "--rootdir", str(tmp_path), str(tmp_path / "test_inner.py")],
                          capture_output=True, text=True, timeout=120, cwd=tmp_path)
     out = run.stdout
-    if "rerunfailures" in out and "unknown" in out:
-        pytest.fail(out)
     assert run.returncode == 1, out
     assert "1 failed, 2 passed, 1 rerun" in out, out
     assert "FAILED test_inner.py::test_fails_without_a_stall" in out, out
