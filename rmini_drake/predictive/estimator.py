@@ -45,6 +45,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from rmini_drake.bounded_cache import NewestFirstMemo
 from rmini_drake.predictive.measurements import MeasurementSet
 from rmini_drake.predictive.prediction import (
     Analog,
@@ -491,13 +492,24 @@ def _refined_period(X, s, n, m=None) -> float:
     return (s + float(np.clip(0.5 * (a - c) / denominator, -0.5, 0.5))) * GRID_S
 
 
+def _region_and_sweep(packed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The SWEEP_POINTS farthest points of the packed cells, and their first REGION_POINTS
+    (the region's: the greedy choice is the same up to there); read-only, as every
+    prediction made from these cells shares them."""
+    sweep = farthest_points((_unpacked_cells(packed) + 0.5) * REGION_VOXEL_M, SWEEP_POINTS)
+    points = (sweep[:REGION_POINTS], sweep)
+    for a in points:
+        a.setflags(write=False)
+    return points
+
+
 class TrackEstimator:
     """The per-obstacle estimation steps (pure: each returns a new Track)."""
 
     def __init__(self, spec: EstimatorSpec):
         self.spec = spec
         self._r = max(spec.noise_std_m, 1e-3) ** 2
-        self._regions: dict[bytes, np.ndarray] = {}  # packed cell set -> its farthest points
+        self._regions = NewestFirstMemo(REGION_CACHE_SIZE)  # packed cell set -> its farthest points
 
     def ingest(self, track: Track, sample_time_s: float, z: np.ndarray) -> Track:
         z = np.asarray(z, dtype=float)
@@ -556,19 +568,7 @@ class TrackEstimator:
         if len(recent) < 2:
             return None
         packed = _packed_cells(recent, REGION_VOXEL_M)
-        key = packed.tobytes()
-        points = self._regions.get(key)
-        if points is None:
-            # SWEEP_POINTS farthest points; their first REGION_POINTS are the region's (the
-            # greedy choice is the same up to there).
-            sweep = farthest_points((_unpacked_cells(packed) + 0.5) * REGION_VOXEL_M, SWEEP_POINTS)
-            points = (sweep[:REGION_POINTS], sweep)
-            for a in points:
-                a.setflags(write=False)  # shared by every prediction made from these cells
-            if len(self._regions) >= REGION_CACHE_SIZE:
-                self._regions.pop(next(iter(self._regions)))  # the oldest (dicts keep insertion order)
-            self._regions[key] = points
-        return points
+        return self._regions.get(packed.tobytes(), lambda: _region_and_sweep(packed))
 
     def _periodic_bound(self, model: PeriodicModel, t: float):
         centres, periods = model.centres(np.array([t]))

@@ -46,6 +46,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from rmini_drake.bounded_cache import NewestFirstMemo
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment
 from rmini_drake.predictive.dodge import dodge_segments
 from rmini_drake.predictive.estimator import REGION_VOXEL_M
@@ -277,9 +278,9 @@ class PredictiveCyclePlanner(LeafSystem):
         self._full_v = np.asarray(full_velocity_limit, dtype=float)
         self._brake_a = settings.brake_acceleration_fraction * np.asarray(full_acceleration_limit, dtype=float)
         self._refuges = [np.asarray(q, dtype=float) for q in refuges]
-        self._static_cache: dict = {}
+        self._static_cache = NewestFirstMemo(256)  # reactions add a start per stop point
         self._region_planner = region_planner  # a MotionPlanner whose world holds REGION_POINTS ghosts per obstacle
-        self._region_cache: dict = {}
+        self._region_cache = NewestFirstMemo(64)
         self._recheck_command = None  # the command whose samples _recheck_motion holds (a cache)
         self._recheck_motion = None
         # (command, prediction) whose re-check last found the rest of the command clear.
@@ -537,13 +538,11 @@ class PredictiveCyclePlanner(LeafSystem):
     def _static_candidate(self, q_start, target_index: int, *, toppra: bool) -> _Candidate | None:
         """The leg planned against the static scene from q_start to the target, timed (Toppra,
         or rest-to-rest), cached per start, target and timing; None where none is found."""
-        key = (tuple(np.round(q_start, 4)), target_index, toppra)
-        if key not in self._static_cache:
-            if len(self._static_cache) > 256:  # reactions add a start per stop point
-                self._static_cache.pop(next(iter(self._static_cache)))
+        def plan_and_time():
             result = self._legs.planner.plan(q_start, self._targets[target_index], None)
-            self._static_cache[key] = self._timed(result.path, result, toppra=toppra) if result.solved else None
-        return self._static_cache[key]
+            return self._timed(result.path, result, toppra=toppra) if result.solved else None
+
+        return self._static_cache.get((tuple(np.round(q_start, 4)), target_index, toppra), plan_and_time)
 
     def _inflated_candidate(self, q_start, target, prediction, t_ready: float):
         """A route around each obstacle's predicted place at t_ready grown by what the leg must
@@ -659,11 +658,7 @@ class PredictiveCyclePlanner(LeafSystem):
 
     def _cached_route(self, key, plan):
         """plan() (a route on the region planner's world, or None) once per key; the 64 newest are kept."""
-        if key not in self._region_cache:
-            self._region_cache[key] = plan()
-            if len(self._region_cache) > 64:
-                self._region_cache.pop(next(iter(self._region_cache)))
-        return self._region_cache[key]
+        return self._region_cache.get(key, plan)
 
     def _search(self, q_start, t_now: float, t_ready: float, target_index: int, prediction, prefix_motion=None):
         """The earliest-arriving (candidate, delay) whose motion keeps accept_margin, or None."""

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rmini_drake.bounded_cache import NewestFirstMemo
 from rmini_drake.predictive.prediction import ScenePrediction
 
 COVER_SPACING_M = 0.2  # sweep_cover's grid
@@ -46,22 +47,19 @@ class SweepDistances:
 
     def __init__(self, checker, *, cache_size: int = 512):
         self._checker = checker
-        self._cache: dict = {}
-        self._cache_size = cache_size
+        self._memo = NewestFirstMemo(cache_size)
 
     def __call__(self, q, j: int, n: int, points: np.ndarray) -> float:
         q = np.asarray(q, dtype=float)
-        key = (j, q.tobytes(), points.tobytes())
-        if key not in self._cache:
-            if len(self._cache) >= self._cache_size:
-                self._cache.pop(next(iter(self._cache)))
-            nearest = np.inf
-            for p in points:
-                centres = [None] * n
-                centres[j] = p
-                nearest = min(nearest, float(self._checker.distances(q, centres)[j]))
-            self._cache[key] = nearest
-        return self._cache[key]
+        return self._memo.get((j, q.tobytes(), points.tobytes()), lambda: self._nearest(q, j, n, points))
+
+    def _nearest(self, q: np.ndarray, j: int, n: int, points: np.ndarray) -> float:
+        nearest = np.inf
+        for p in points:
+            centres = [None] * n
+            centres[j] = p
+            nearest = min(nearest, float(self._checker.distances(q, centres)[j]))
+        return nearest
 
 
 def sweep_clearance(distances: SweepDistances, q, prediction: ScenePrediction, obstacles: list[int], *,

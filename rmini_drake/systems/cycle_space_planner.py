@@ -23,6 +23,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from rmini_drake.bounded_cache import NewestFirstMemo
 from rmini_drake.planning.leg_trajectory import JointCommandTrajectory, TimedSegment, time_leg
 from rmini_drake.planning.motion_planner import MotionPlanner
 from rmini_drake.systems.moving_obstacle import unpack_state
@@ -72,7 +73,7 @@ class LegPlanner:
         self.plant = plant
         self.velocity_limit = np.asarray(velocity_limit, dtype=float)
         self.acceleration_limit = np.asarray(acceleration_limit, dtype=float)
-        self._timings: dict = {}  # (t0, waypoints) -> LegTiming or the RuntimeError it raised
+        self._timings = NewestFirstMemo(TIMED_PATHS)  # (t0, waypoints) -> LegTiming or the RuntimeError it raised
 
     def time_path(self, waypoints, t0: float):
         """A path timed from rest at t0 (a straight two-point path needs no collision re-check).
@@ -83,16 +84,15 @@ class LegPlanner:
         0.1-0.17 s each, charged as latency (one 30 s run timed one path 50 times). Toppra is
         deterministic, so the answer is the same; a failure is remembered as well."""
         waypoints = np.asarray(waypoints, dtype=float)
-        key = (float(t0), waypoints.shape, waypoints.tobytes())
-        if key not in self._timings:
-            if len(self._timings) >= TIMED_PATHS:
-                self._timings.pop(next(iter(self._timings)))
+
+        def timing_or_failure():
             try:
-                self._timings[key] = time_leg(waypoints, t0, plant=self.plant, velocity_limit=self.velocity_limit,
-                                              acceleration_limit=self.acceleration_limit, world=self.planner.world)
+                return time_leg(waypoints, t0, plant=self.plant, velocity_limit=self.velocity_limit,
+                                acceleration_limit=self.acceleration_limit, world=self.planner.world)
             except RuntimeError as error:
-                self._timings[key] = error
-        timing = self._timings[key]
+                return error
+
+        timing = self._timings.get((float(t0), waypoints.shape, waypoints.tobytes()), timing_or_failure)
         if isinstance(timing, RuntimeError):
             raise RuntimeError(str(timing))
         return dataclasses.replace(timing, trajectory=list(timing.trajectory))  # the caller's own list
