@@ -660,8 +660,10 @@ class PredictiveCyclePlanner(LeafSystem):
         """plan() (a route on the region planner's world, or None) once per key; the 64 newest are kept."""
         return self._region_cache.get(key, plan)
 
-    def _search(self, q_start, t_now: float, t_ready: float, target_index: int, prediction, prefix_motion=None):
-        """The earliest-arriving (candidate, delay) whose motion keeps accept_margin, or None."""
+    def _search(self, q_start, t_now: float, t_ready: float, target_index: int, prediction, prefix_motion=None,
+                only: _Candidate | None = None):
+        """The earliest-arriving (candidate, delay) whose motion keeps accept_margin, or None.
+        only: that candidate alone (one found before, checked again for a later start)."""
         settings = self._settings
         best = None
         self.last_search_failure = None
@@ -675,7 +677,9 @@ class PredictiveCyclePlanner(LeafSystem):
         visit = settings.visit_between_passes and prefix_motion is None and park_s > settings.hold_horizon_s
         self.last_search_way_out = None  # s the target stays clear after arrival, when a way out was needed
         way_out_left = settings.way_out_budget_s
-        for candidate in self._candidates(q_start, target_index, full, t_ready, routes=prefix_motion is None):
+        candidates = [only] if only is not None else self._candidates(q_start, target_index, full, t_ready,
+                                                                         routes=prefix_motion is None)
+        for candidate in candidates:
             cache, order = {}, []
             delay = 0.0
             deadline = time.perf_counter() + settings.search_budget_s  # per candidate, after planning it
@@ -782,8 +786,20 @@ class PredictiveCyclePlanner(LeafSystem):
         guess = self._guess(self.metrics.replan_walls)
         found = self._search(q_hold, t, t + guess, s.next_target, prediction)
         wall = time.perf_counter() - began
-        self.metrics.replan_walls.append(wall)
         latency = self._latency(wall)
+        if found is not None and latency > guess + 1e-9:
+            # The search took longer than guessed (a route round a sweep, after quick direct legs
+            # set the guess): the leg it found is checked again for a start after the time spent
+            # (and what checking it again may take), on the same prediction. Searching afresh
+            # next tick instead retried one route 7 times in 1.9 s at 0.06 Hz, and a retry
+            # found a route 3-6 s longer, the cylinder having moved on meanwhile.
+            later = latency + guess + self._settings.search_budget_s
+            again = self._search(q_hold, t, t + later, s.next_target, prediction, only=found[0])
+            wall = time.perf_counter() - began
+            latency = self._latency(wall)
+            if again is not None:
+                found, guess = again, later
+        self.metrics.replan_walls.append(wall)
         centres, _ = prediction.at([t])
         kw = dict(effective_at_s=t + latency, latency_s=latency, planning_wall_s=wall,
                   snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))

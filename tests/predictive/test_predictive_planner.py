@@ -507,6 +507,35 @@ def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_
     assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
 
 
+def test_a_leg_found_by_a_search_slower_than_guessed_is_checked_again_for_its_later_start(setting, monkeypatch):
+    # Every search takes 0.2 s where 0.1 ms was guessed (a route search after quick direct
+    # legs set the guess): the leg found is checked again, alone, for a start after the time
+    # spent, and goes then. (Before, it was thrown away and searched for afresh next tick: with
+    # every search this late, no leg ever started.)
+    _, problem = setting
+    dut = _dut(setting)
+    dut._guess = lambda walls: 1e-4
+    dut._latency = lambda wall: 0.2
+    calls = []
+    search = dut._search
+
+    def spy(*args, **kwargs):
+        calls.append((args[2], kwargs.get("only")))
+        return search(*args, **kwargs)
+
+    monkeypatch.setattr(dut, "_search", spy)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 0.3)
+    state = dut.cycle_state(simulator.get_context())
+    assert state.leg_active and [r.solved for r in state.log] == [True]
+    asked_at = state.log[0].requested_at_s
+    (ready, only), (later, again) = calls[:2]
+    assert only is None and ready == pytest.approx(asked_at + 1e-4)
+    assert again is not None and later >= asked_at + 0.2  # the candidate found, for a start after the wall time
+    times, q = _samples(state.command, 0.0, state.command.end_time)
+    moving = np.flatnonzero(np.any(np.abs(q - problem.start_q) > 1e-9, axis=1))
+    assert len(moving) and times[moving[0]] >= asked_at + 0.2, "the leg must not start before the decision took effect"
+
+
 def test_a_conflict_predicted_tightly_is_foreseen_though_the_prediction_a_second_on_is_wide(setting):
     # An obstacle whose acceleration is not learnt yet (bound 2 m/s^2: half a metre wide a
     # second ahead) heading into the arm at rest at the start pose at 0.5 m/s: the conflict
