@@ -14,6 +14,7 @@ from helpers import REPO as REPO_ROOT
 
 from rmini_drake.hardware import lcm_bridge
 from rmini_drake.lcm_conventions import COMMAND_CHANNEL
+from rmini_drake.simulation.realtime_pacing import CHUNK_S, MAX_LAG_S
 
 SCENARIO = REPO_ROOT / "scenarios" / "hardware_benchmark.yaml"
 FAST_GUARD = ("--startup-guard", "0.2")
@@ -172,10 +173,19 @@ def test_a_diagram_stalled_mid_leg_pauses_its_clock_instead_of_rushing_the_arm(p
     assert not any("JUMP" in line for line in driver.stderr), driver.stderr
     t, cmd, _ = _rows(out)
     planned = np.max(np.abs(np.diff(cmd, axis=0)) / np.diff(t)[:, None], axis=0)  # per joint, in sim time
+    # The wire over windows of at least WINDOW_S of wall time. Paced, the diagram still catches
+    # up a lag below MAX_LAG_S (checked every CHUNK_S), so a window may carry that much more
+    # trajectory, and the listener's receive times jitter by milliseconds: at most
+    # (WINDOW_S + MAX_LAG_S + CHUNK_S + 10 ms) / WINDOW_S = 1.14x the planned speed. (Over 0.2 s
+    # windows, as before, that bound is 1.35x: a CI run under load measured 1.27x, against a
+    # 1.2x bound tighter than the pacing promises.) Unpaced, the 0.5 s stall made up at once
+    # puts twice the trajectory into a window.
+    window_s = 0.5
+    allowed = (window_s + MAX_LAG_S + CHUNK_S + 0.01) / window_s
     fastest = np.zeros(6)
-    for i, (t0, q0) in enumerate(wire):  # the wire, over windows of at least 0.2 s of wall time
-        later = next(((t1, q1) for t1, q1 in wire[i:] if t1 - t0 >= 0.2), None)
+    for i, (t0, q0) in enumerate(wire):
+        later = next(((t1, q1) for t1, q1 in wire[i:] if t1 - t0 >= window_s), None)
         if later is not None:
             fastest = np.maximum(fastest, np.abs(later[1] - q0) / (later[0] - t0))
-    assert np.all(fastest <= 1.2 * planned + 0.02), (fastest, planned)
+    assert np.all(fastest <= allowed * planned + 0.02), (fastest, planned, allowed)
     assert any("behind real time" in line for line in diagram.stderr)
