@@ -33,7 +33,9 @@ margin than the re-check reacts at, so a committed leg is not replaced at once.
 Latency is charged: a decision made at t takes effect at t + latency (the measured wall
 time of the tick, or the fixed latency); the old command runs until then, and the new
 command starts from the old command's state at that time (position and velocity
-continuous). A decision that took longer than it assumed is replaced by a plain brake.
+continuous). A decision that took longer than it assumed is replaced by a plain brake,
+except a leg start's: the leg it found is checked again for a start after the time spent,
+and goes if it is still clear.
 """
 
 from __future__ import annotations
