@@ -13,7 +13,7 @@ from harness import PYTHON, ManagedProcess, mode_is
 from helpers import REPO as REPO_ROOT
 
 from rmini_drake.hardware import lcm_bridge
-from rmini_drake.lcm_conventions import COMMAND_CHANNEL
+from rmini_drake.lcm_conventions import STATUS_CHANNEL
 from rmini_drake.simulation.realtime_pacing import CHUNK_S, MAX_LAG_S
 
 SCENARIO = REPO_ROOT / "scenarios" / "hardware_benchmark.yaml"
@@ -151,10 +151,19 @@ def test_a_diagram_stalled_mid_leg_pauses_its_clock_instead_of_rushing_the_arm(p
     # the commands on the wire outran the plan (and once, 0.305 rad from the arm, latched JUMP).
     arm = procs.emulator(f"--initial-pose={start_joints}")
     driver = procs.driver(arm.path, lcm_url, *FAST_GUARD)
-    wire = []  # (wall time, commanded positions) as the driver hears them
+    # The commands as the arm took them: each status carries the target the arm last
+    # acknowledged and the arm's own clock, both stamped by the real-time processes. (Stamped
+    # on arrival in this process instead, a burst of messages queued while pytest waited for
+    # the CPU looked like a burst on the wire: a busy CI host failed this test twice.)
+    wire = []  # (arm clock in s, acknowledged target)
     listener = lcm_bridge.open_lcm(lcm_url)
-    listener.Subscribe(COMMAND_CHANNEL, lambda data: wire.append(
-        (time.monotonic(), np.array(lcm_bridge.decode_command(data).positions))))
+
+    def heard(data):
+        status = lcm_bridge.decode_status(data)
+        if status.robot_utime > 0:
+            wire.append((status.robot_utime * 1e-6, np.array(status.joint_position_desired)))
+
+    listener.Subscribe(STATUS_CHANNEL, heard)
     out = tmp_path / "hw"
     began = time.monotonic()
     diagram = _diagram(procs, lcm_url, out, 10)
@@ -173,13 +182,11 @@ def test_a_diagram_stalled_mid_leg_pauses_its_clock_instead_of_rushing_the_arm(p
     assert not any("JUMP" in line for line in driver.stderr), driver.stderr
     t, cmd, _ = _rows(out)
     planned = np.max(np.abs(np.diff(cmd, axis=0)) / np.diff(t)[:, None], axis=0)  # per joint, in sim time
-    # The wire over windows of at least WINDOW_S of wall time. Paced, the diagram still catches
-    # up a lag below MAX_LAG_S (checked every CHUNK_S), so a window may carry that much more
-    # trajectory, and the listener's receive times jitter by milliseconds: at most
-    # (WINDOW_S + MAX_LAG_S + CHUNK_S + 10 ms) / WINDOW_S = 1.14x the planned speed. (Over 0.2 s
-    # windows, as before, that bound is 1.35x: a CI run under load measured 1.27x, against a
-    # 1.2x bound tighter than the pacing promises.) Unpaced, the 0.5 s stall made up at once
-    # puts twice the trajectory into a window.
+    # The targets over windows of at least window_s of the arm's clock. Paced, the diagram
+    # still catches up a lag below MAX_LAG_S (checked every CHUNK_S), so a window may carry that
+    # much more trajectory, and a target reaches the arm up to a driver cycle late: at most
+    # (window_s + MAX_LAG_S + CHUNK_S + 10 ms) / window_s = 1.14x the planned speed. Unpaced,
+    # the 0.5 s stall made up at once puts twice the trajectory into a window.
     window_s = 0.5
     allowed = (window_s + MAX_LAG_S + CHUNK_S + 0.01) / window_s
     fastest = np.zeros(6)
