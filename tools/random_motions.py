@@ -1,6 +1,6 @@
 """Writes a held-out battery drawn at random: scenarios/r3_*.yaml and predictive_random3.yaml
-(seed 2027), r4_* and predictive_random4.yaml (seed 2028), or r5_* and predictive_random5.yaml
-(seed 2029).
+(seed 2027), r4_* (seed 2028), r5_* (seed 2029), r6_* (seed 2030), each with its
+predictive_randomN.yaml, or r7_* (seed 2031, kind "mixed": two obstacles at once, see mixed()).
 
 The first two batteries were motions a person chose; this one is drawn from a stated
 distribution, so nobody picked where the obstacles go. Written on 2026-12-20 before
@@ -23,6 +23,8 @@ joint-space crossing between them, so such a contact can be told from a predicti
     .venv/bin/python tools/random_motions.py scenarios             # r3, seed 2027
     .venv/bin/python tools/random_motions.py scenarios 2028 r4     # r4 (drawn 2026-12-23)
     .venv/bin/python tools/random_motions.py scenarios 2029 r5     # r5 (drawn 2026-12-24, after the code was frozen)
+    .venv/bin/python tools/random_motions.py scenarios 2030 r6     # r6 (drawn 2026-12-24, on a frozen build)
+    .venv/bin/python tools/random_motions.py scenarios 2031 r7 mixed   # r7: two obstacles, a worse sensor (mixed())
 """
 
 import os
@@ -101,9 +103,9 @@ def waypoints(rng) -> tuple[str, dict]:
 
 
 def parked_clearances(scenario: dict) -> tuple[float, float, float] | None:
-    """True clearance of the arm parked at the start and at the goal over the run, and at its
-    appearance from the arm anywhere on the straight crossing (None: it appears inside the arm
-    at the start, which the loader refuses)."""
+    """True clearance of the arm parked at the start and at the goal over the run, and at their
+    appearances from the arm anywhere on the straight crossing, the least over every obstacle
+    (None: one appears inside the arm at the start, which the loader refuses)."""
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
         yaml.safe_dump(scenario, f)
     try:
@@ -114,31 +116,55 @@ def parked_clearances(scenario: dict) -> tuple[float, float, float] | None:
     finally:
         os.unlink(f.name)
     distances = ObstacleDistances(problem.world, 0.5)
-    motion = loaded.moving_obstacles[0].motion
-    entry = motion.sample(loaded.moving_obstacles[0].appear_time_s).position
     crossing = [problem.start_q + f * (problem.goal_q - problem.start_q) for f in np.linspace(0.0, 1.0, 11)]
-    at_entry = min(float(distances.distances(q, [entry])[0]) for q in crossing)
-    result = []
-    for q in (problem.start_q, problem.goal_q):
-        nearest = np.inf
-        for t in np.arange(0.0, RUN_S, 0.02):
-            sample = motion.sample(t)
-            if sample.present:
-                nearest = min(nearest, float(distances.distances(q, [sample.position])[0]))
-        result.append(nearest)
-    return result[0], result[1], at_entry
+    result = [np.inf, np.inf, np.inf]
+    count = len(loaded.moving_obstacles)
+
+    def alone(i, position):  # obstacle i at position, the others absent
+        return [position if j == i else None for j in range(count)]
+
+    for i, obstacle in enumerate(loaded.moving_obstacles):
+        motion = obstacle.motion
+        entry = alone(i, motion.sample(obstacle.appear_time_s).position)
+        result[2] = min(result[2], min(float(distances.distances(q, entry)[i]) for q in crossing))
+        for k, q in enumerate((problem.start_q, problem.goal_q)):
+            for t in np.arange(0.0, RUN_S, 0.02):
+                sample = motion.sample(t)
+                if sample.present:
+                    result[k] = min(result[k], float(distances.distances(q, alone(i, sample.position))[i]))
+    return result[0], result[1], result[2]
 
 
-def main(out: str, seed: int = 2027, battery: str = "r3"):
-    """Draws COUNT motions with `seed` into OUT/{battery}_*.yaml and OUT/predictive_random{N}.yaml."""
+def mixed(rng) -> tuple[str, list, dict]:
+    """Two obstacles at once (one harmonic, one on waypoints) and a sensor drawn worse than the
+    demo's: 15-30 Hz, 0-15 mm noise, 0-100 ms late, 0-30 % of measurements lost."""
+    what_a, a = harmonic(rng)
+    what_b, b = waypoints(rng)
+    a["name"], b["name"] = "swinging", "roaming"
+    perception = {"rate_hz": _r(rng.uniform(15.0, 30.0)), "noise_std_m": _r(rng.uniform(0.0, 0.015)),
+                  "latency_s": _r(rng.uniform(0.0, 0.1)), "dropout": _r(rng.uniform(0.0, 0.3))}
+    sensor = (f"{perception['rate_hz']} Hz, {perception['noise_std_m'] * 1000:.0f} mm, "
+              f"{perception['latency_s'] * 1000:.0f} ms late, {perception['dropout'] * 100:.0f} % lost")
+    return f"{what_a}; and {what_b}; measured at {sensor}", [a, b], perception
+
+
+def main(out: str, seed: int = 2027, battery: str = "r3", kind: str = "single"):
+    """Draws COUNT motions with `seed` into OUT/{battery}_*.yaml and OUT/predictive_random{N}.yaml.
+    kind "single": one obstacle, harmonic and waypoints in turn; "mixed": both at once (mixed())."""
     rng = np.random.default_rng(seed)
     names, drawn, rejected = [], 0, 0
     while len(names) < COUNT:
-        kind = "harmonic" if len(names) % 2 == 0 else "waypoints"
-        what, obstacle = (harmonic if kind == "harmonic" else waypoints)(rng)
+        if kind == "mixed":
+            label = "mixed"
+            what, obstacles, perception = mixed(rng)
+            settings = {**PREDICTIVE, "perception": perception}
+        else:
+            label = "harmonic" if len(names) % 2 == 0 else "waypoints"
+            what, obstacle = (harmonic if label == "harmonic" else waypoints)(rng)
+            obstacles, settings = [obstacle], PREDICTIVE
         drawn += 1
-        name = f"{battery}_{len(names) + 1:02d}_{kind}"
-        scenario = {"name": name, **POSES, "moving_obstacles": [obstacle], **PREDICTIVE}
+        name = f"{battery}_{len(names) + 1:02d}_{label}"
+        scenario = {"name": name, **POSES, "moving_obstacles": obstacles, **settings}
         clear = parked_clearances(scenario)
         if clear is None or max(clear[:2]) < MIN_PARKED_CLEARANCE_M:
             rejected += 1
@@ -156,10 +182,11 @@ def main(out: str, seed: int = 2027, battery: str = "r3"):
               f"# moves how; tools/random_motions.py draws them with seed {seed}), against an obstacle-free\n"
               "# baseline (README).\n"
               f"#   rmini experiment scenarios/{experiment}.yaml --iterations 2 --duration 60\n")
-    write_experiment(out, experiment, names, names[0] + ".yaml", header)
+    hidden = [f"moving_obstacles[{i}].appear_time_s=1000000" for i in range(2 if kind == "mixed" else 1)]
+    write_experiment(out, experiment, names, names[0] + ".yaml", header, hidden=hidden)
 
 
 if __name__ == "__main__":
-    # tools/random_motions.py [OUT [SEED BATTERY]]: r3 is seed 2027, r4 seed 2028 (drawn 2026-12-23).
+    # tools/random_motions.py [OUT [SEED BATTERY [KIND]]]: r3 is seed 2027, r4 seed 2028 (drawn 2026-12-23).
     args = sys.argv[1:]
-    main(args[0] if args else "scenarios", *([int(args[1]), args[2]] if len(args) >= 3 else []))
+    main(args[0] if args else "scenarios", *([int(args[1]), *args[2:4]] if len(args) >= 3 else []))
