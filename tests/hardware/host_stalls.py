@@ -13,7 +13,7 @@ one JSON line for every wake-up more than `REPORT_S` late. `HostStallWatch` runs
 test session and reads its lines; a hardware test that fails is run again (pytest-rerunfailures'
 `flaky` marker, its condition asked after the attempt) only if the probe saw the host stall
 during that attempt: one wake-up at least `STALL_S` late, or lateness summing to at least
-`BUSY_FRACTION` of the attempt. A failure without a stall fails at once; a re-run that fails
+`BUSY_FRACTION` of the attempt (and to `BUSY_FLOOR_S`). A failure without a stall fails at once; a re-run that fails
 fails; each re-run is listed at the end of the session with the stall that allowed it.
 """
 
@@ -30,6 +30,9 @@ SLEEP_S = 0.002
 REPORT_S = 0.002  # lateness below this is ordinary timer slack
 STALL_S = 0.040  # a top-priority process 40 ms late: the host was not running us
 BUSY_FRACTION = 0.05  # or 5 % of the attempt lost to lateness (a slowed host)
+# ... and never less than half a stall in all: 5 % of a 0.2 s attempt is timer slack (a test
+# failing at once was re-run in CI after 12 ms of 2-4 ms wake-ups).
+BUSY_FLOOR_S = STALL_S / 2
 PROBE_PRIORITY = 20
 PLUGIN_NAME = "rmini_host_stalls"
 RERUN_CONDITION = f"config.pluginmanager.getplugin({PLUGIN_NAME!r}).stalled_in_this_attempt()"
@@ -95,7 +98,7 @@ class HostStallWatch:
 
     def stalled_between(self, start: float, end: float) -> bool:
         worst, total = self.stall_between(start, end)
-        return worst >= STALL_S or total >= BUSY_FRACTION * max(end - start, 1e-9)
+        return worst >= STALL_S or total >= max(BUSY_FRACTION * (end - start), BUSY_FLOOR_S)
 
     # -- pytest hooks: this object is registered as the plugin PLUGIN_NAME ----------------------
 

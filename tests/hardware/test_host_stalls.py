@@ -52,6 +52,10 @@ def test_a_stall_is_one_long_wake_up_or_a_busy_share_of_the_attempt():
         watch._late.append((11.0, STALL_S))
         assert watch.stalled_between(9.0, 12.0)
         assert not watch.stalled_between(11.5, 12.0)  # outside the window
+        watch._late[:] = [(20.0 + 0.01 * k, 0.003) for k in range(4)]
+        assert not watch.stalled_between(19.95, 20.15)  # 12 ms in 0.2 s: timer slack, under BUSY_FLOOR_S
+        watch._late += [(20.05 + 0.01 * k, 0.003) for k in range(4)]
+        assert watch.stalled_between(19.95, 20.15)  # 24 ms in 0.2 s
     finally:
         watch.stop()
 
