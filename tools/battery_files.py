@@ -18,11 +18,11 @@ def dump(path: str, header: str, data: dict):
 
 
 def write_experiment(out: str, name: str, scenarios: list[str], baseline_scenario: str, header: str, *,
-                     hidden: tuple = ("moving_obstacles[0].appear_time_s=1000000",)):
+                     obstacle_count: int = 1):
     """The experiment file: one row per scenario (labelled by its name less the 3-letter prefix)
-    against an obstacle-free row (baseline_scenario with its obstacles never appearing: `hidden`), 2 seeds."""
+    against an obstacle-free row (baseline_scenario with its obstacle_count obstacles never appearing), 2 seeds."""
     rows = [{"label": s[3:], "scenario": s + ".yaml", "baseline": "obstacle-free"} for s in scenarios]
     rows.append({"label": "obstacle-free", "scenario": baseline_scenario,
-                 "set": list(hidden)})
+                 "set": [f"moving_obstacles[{i}].appear_time_s=1000000" for i in range(obstacle_count)]})
     dump(os.path.join(out, name + ".yaml"), header,
          {"name": name, "iterations": 2, "first_seed": 1, "workers": 2, "random_obstacle_phase": False, "rows": rows})

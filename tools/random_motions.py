@@ -117,22 +117,20 @@ def parked_clearances(scenario: dict) -> tuple[float, float, float] | None:
         os.unlink(f.name)
     distances = ObstacleDistances(problem.world, 0.5)
     crossing = [problem.start_q + f * (problem.goal_q - problem.start_q) for f in np.linspace(0.0, 1.0, 11)]
-    result = [np.inf, np.inf, np.inf]
-    count = len(loaded.moving_obstacles)
-
-    def alone(i, position):  # obstacle i at position, the others absent
-        return [position if j == i else None for j in range(count)]
-
-    for i, obstacle in enumerate(loaded.moving_obstacles):
-        motion = obstacle.motion
-        entry = alone(i, motion.sample(obstacle.appear_time_s).position)
-        result[2] = min(result[2], min(float(distances.distances(q, entry)[i]) for q in crossing))
-        for k, q in enumerate((problem.start_q, problem.goal_q)):
-            for t in np.arange(0.0, RUN_S, 0.02):
-                sample = motion.sample(t)
-                if sample.present:
-                    result[k] = min(result[k], float(distances.distances(q, alone(i, sample.position))[i]))
-    return result[0], result[1], result[2]
+    at_entry = np.inf
+    for i, obstacle in enumerate(loaded.moving_obstacles):  # each where it first appears, the others absent
+        placed = [None] * len(loaded.moving_obstacles)
+        placed[i] = obstacle.motion.sample(obstacle.appear_time_s).position
+        at_entry = min(at_entry, min(float(distances.distances(q, placed)[i]) for q in crossing))
+    parked = [np.inf, np.inf]
+    for t in np.arange(0.0, RUN_S, 0.02):
+        samples = [o.motion.sample(t) for o in loaded.moving_obstacles]
+        present = np.array([s.present for s in samples])
+        if present.any():  # one query measures every obstacle present (each arm-obstacle pair on its own)
+            placed = [s.position if s.present else None for s in samples]
+            for k, q in enumerate((problem.start_q, problem.goal_q)):
+                parked[k] = min(parked[k], float(np.min(distances.distances(q, placed)[present])))
+    return parked[0], parked[1], at_entry
 
 
 def mixed(rng) -> tuple[str, list, dict]:
@@ -182,8 +180,7 @@ def main(out: str, seed: int = 2027, battery: str = "r3", kind: str = "single"):
               f"# moves how; tools/random_motions.py draws them with seed {seed}), against an obstacle-free\n"
               "# baseline (README).\n"
               f"#   rmini experiment scenarios/{experiment}.yaml --iterations 2 --duration 60\n")
-    hidden = [f"moving_obstacles[{i}].appear_time_s=1000000" for i in range(2 if kind == "mixed" else 1)]
-    write_experiment(out, experiment, names, names[0] + ".yaml", header, hidden=hidden)
+    write_experiment(out, experiment, names, names[0] + ".yaml", header, obstacle_count=len(obstacles))
 
 
 if __name__ == "__main__":
