@@ -129,6 +129,19 @@ def test_check_cost_measures_both_certificates_and_they_agree():
     assert world.edge_free(start, step) and ClearanceCertifier(world).edge_free(start, step)
 
 
+def test_planner_floor_is_a_lower_bound_of_what_the_planners_take():
+    from rmini_drake.benchmarks.planner_floor import run
+    out = run(str(SCENARIO), planners=("RRTConnect", "PRM"), queries=3, seed=7)
+    assert out["one_check_us"] > 0 and out["one_ompl_edge_with_python_call_us"] > 0
+    assert out["synthetic_edges_per_query"] > 1  # the slab made the synthetic tree grow round it
+    for name, p in out["planners"].items():
+        assert p["solved"] == 3 and p["median_edges"] >= 1 and p["median_certificate_samples"] > 0
+        # The floor counts only what every query must pay; were it above what the queries took
+        # (beyond this machine's noise between the two measurements) it would not be a floor.
+        assert 0 < p["floor_median_ms"] <= 1.5 * p["median_ms"], (name, p)
+        assert p["floor_over_target"] == p["floor_median_ms"] / p["target_median_ms"]
+
+
 def test_recheck_ab_replays_every_recheck_of_a_run_in_each_variant():
     # The cylinder entering at 1 s: a 3 s predictive run re-checks its legs against it.
     from rmini_drake.benchmarks.recheck_ab import BASELINE, EVERY_FAR_SAMPLE, ONE_PER_POSE, REFINED_TO_THE_END, REPEAT
