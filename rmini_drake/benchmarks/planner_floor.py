@@ -146,10 +146,11 @@ def run(scenario_path: str, planners=("RRTConnect", "RRT", "PRM"), queries: int 
     rows, along, unit_costs = {}, [], []
 
     def measure_unit_costs():
+        configurations = along or [world.full_configuration(problem.start_q)] * 100  # (nothing solved yet)
         began = time.perf_counter()
-        for q in along:
+        for q in configurations:
             checker.CheckConfigCollisionFree(q)
-        check_us = 1e6 * (time.perf_counter() - began) / max(1, len(along))
+        check_us = 1e6 * (time.perf_counter() - began) / len(configurations)
         edge_us, synthetic_edges = ompl_edge_cost_us(lower, upper, problem.start_q, problem.goal_q, queries=5)
         unit_costs.append((check_us, edge_us, synthetic_edges))
 
@@ -169,7 +170,7 @@ def run(scenario_path: str, planners=("RRTConnect", "RRT", "PRM"), queries: int 
             certificate.append(sum(world.edge_samples(a, b) - 1 for a, b in zip(path[:-1], path[1:])))
             along += [world.full_configuration(a + (b - a) * s) for a, b in zip(path[:-1], path[1:])
                       for s in (0.25, 0.5, 0.75)]
-        rows[name] = {"solved": len(times), "queries": queries, "median_ms": float(np.median(times)),
+        rows[name] = {"solved": len(times), "queries": queries, "median_ms": float(np.median(times)) if times else None,
                       "edges": np.asarray(edges), "states": np.asarray(states),
                       "certificate_samples": np.asarray(certificate)}
         # After each planner's queries: this shared machine's speed drifts within a run, and
@@ -182,6 +183,10 @@ def run(scenario_path: str, planners=("RRTConnect", "RRT", "PRM"), queries: int 
            "synthetic_edges_per_query": float(np.median([n for _, _, n in unit_costs])),
            "unit_cost_measurements_us": [[c, e] for c, e, _ in unit_costs], "planners": {}}
     for name, row in rows.items():
+        if not row["solved"]:
+            out["planners"][name] = {"solved": 0, "queries": row["queries"], "median_ms": None, "floor_median_ms": None,
+                                     "target_median_ms": TARGET_MEDIAN_MS.get(name), "floor_over_target": None}
+            continue
         calls = row["edges"] + row["states"]
         floors = 1e-3 * (calls * (edge_us + check_us) + row["certificate_samples"] * check_us)
         target = TARGET_MEDIAN_MS.get(name)
@@ -212,6 +217,9 @@ def main(argv=None) -> int:
           "target ms | floor / target |")
     print("|---|---|---|---|---|---|---|---|---|")
     for name, p in out["planners"].items():
+        if not p["solved"]:
+            print(f"| {name} | 0/{p['queries']} | - | - | - | - | - | - | - |")
+            continue
         ratio = f"{p['floor_over_target']:.2f}" if p["floor_over_target"] is not None else "-"
         target = f"{p['target_median_ms']:.0f}" if p["target_median_ms"] is not None else "-"
         print(f"| {name} | {p['solved']}/{p['queries']} | {p['median_ms']:.2f} | {p['median_edges']:.0f} | "
