@@ -8,7 +8,7 @@ new end). A returned path needs its certificate: samples at most 2 x margin of p
 motion apart, each a Drake query. So a query costs at least
 
     (edges + states) x (one OMPL call into Python + one Drake check)
-        + (certificate samples - the path's edges) x one Drake check
+        + the certificate's samples beyond each edge's end x one Drake check
 
 whatever the screening, probing or caching. This benchmark measures, in one run:
 
