@@ -44,6 +44,7 @@ from ompl import geometric as og
 
 from rmini_drake.atomic_files import atomic_write_text
 from rmini_drake.planning import joint_space
+from rmini_drake.planning.joint_space import JointSpacePlanner, PlannerSettings
 from rmini_drake.planning.motion_planner import MotionPlanner, seed_ompl
 from rmini_drake.scenario.loader import build_planning_problem, load_scenario
 
@@ -98,31 +99,22 @@ class _AlwaysValid(ob.StateValidityChecker):
         return True
 
 
-def ompl_edge_cost_us(lower, upper, start, goal, *, queries: int = 10) -> tuple[float, float]:
-    """(microseconds per edge, edges per query) for RRT with a Python validator doing no collision work."""
-    space = ob.RealVectorStateSpace(6)
-    bounds = ob.RealVectorBounds(6)
-    for i in range(6):
-        bounds.setLow(i, float(lower[i]))
-        bounds.setHigh(i, float(upper[i]))
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    centre = 0.5 * (start[0] + goal[0])
-    validator = _SlabValidator(si, centre, opening_from=0.5 * (lower[1] + upper[1]) + 0.3 * (upper[1] - lower[1]))
-    si.setStateValidityChecker(_AlwaysValid(si))
+def ompl_edge_cost_us(world, start, goal, *, queries: int = 10) -> tuple[float, float]:
+    """(microseconds per edge, edges per query) for RRT with a Python validator doing no collision work,
+    over the joint space our planners use (a JointSpacePlanner's, its validators swapped out)."""
+    host = JointSpacePlanner(world, PlannerSettings(name="RRT"))
+    si, lower, upper = host.si, host.lower, host.upper
+    validator = _SlabValidator(si, 0.5 * (start[0] + goal[0]),
+                               opening_from=0.5 * (lower[1] + upper[1]) + 0.3 * (upper[1] - lower[1]))
+    always_valid = _AlwaysValid(si)  # (kept referenced while OMPL holds it)
+    si.setStateValidityChecker(always_valid)
     si.setMotionValidator(validator)
     si.setup()
-
-    def state(q):
-        s = space.allocState()
-        for i in range(6):
-            s[i] = float(q[i])
-        return s
 
     total_s, calls = 0.0, 0
     for _ in range(queries):
         pdef = ob.ProblemDefinition(si)
-        pdef.setStartAndGoalStates(state(start), state(goal))
+        pdef.setStartAndGoalStates(host.state(start), host.state(goal))
         planner = og.RRT(si)
         planner.setProblemDefinition(pdef)
         planner.setup()
@@ -141,8 +133,6 @@ def run(scenario_path: str, planners=("RRTConnect", "RRT", "PRM"), queries: int 
     problem = build_planning_problem(scenario, parallelism=False)
     world = problem.world
     checker = world.checker
-    lower = world.plant.GetPositionLowerLimits()[world.arm_indices]
-    upper = world.plant.GetPositionUpperLimits()[world.arm_indices]
     rows, along, unit_costs = {}, [], []
 
     def measure_unit_costs():
@@ -151,7 +141,7 @@ def run(scenario_path: str, planners=("RRTConnect", "RRT", "PRM"), queries: int 
         for q in configurations:
             checker.CheckConfigCollisionFree(q)
         check_us = 1e6 * (time.perf_counter() - began) / len(configurations)
-        edge_us, synthetic_edges = ompl_edge_cost_us(lower, upper, problem.start_q, problem.goal_q, queries=5)
+        edge_us, synthetic_edges = ompl_edge_cost_us(world, problem.start_q, problem.goal_q, queries=5)
         unit_costs.append((check_us, edge_us, synthetic_edges))
 
     for name in planners:

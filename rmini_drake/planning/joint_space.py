@@ -138,7 +138,8 @@ class JointSpacePlanner:
         self.si.setMotionValidator(self._motion)
         self.si.setup()
 
-    def _state(self, q):
+    def state(self, q):
+        """An OMPL state of this planner's joint space holding the joints q."""
         state = self.space.allocState()
         for i in range(6):
             state[i] = float(q[i])
@@ -146,7 +147,7 @@ class JointSpacePlanner:
 
     def _plan_once(self, start, goal, deadline: float):
         pdef = ob.ProblemDefinition(self.si)
-        pdef.setStartAndGoalStates(self._state(start), self._state(goal))
+        pdef.setStartAndGoalStates(self.state(start), self.state(goal))
         # Any path satisfies an infinite cost threshold, so optimising planners (RRT*,
         # PRM*, BIT*, ...) also stop at their first solution instead of the time limit.
         objective = ob.PathLengthOptimizationObjective(self.si)
