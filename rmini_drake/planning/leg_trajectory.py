@@ -7,6 +7,7 @@ limits times the speed scaling. The spline leaves the certified straight segment
 is checked again against the same obstacle snapshot (consecutive samples no more than
 0.02 rad apart, each chord certified); if it fails, the leg falls back to the straight
 segments, each time-parameterised from rest to rest (slower, but exactly the verified path).
+Waypoints within 1e-5 rad of the one before are merged first: Toppra fails on knots that close.
 """
 
 from __future__ import annotations
@@ -27,6 +28,13 @@ SPLINE_CHECK_STEP_RAD = 0.02
 TOPPRA_MIN_GRID_POINTS = 200
 TOPPRA_ACCELERATION_MARGIN = 0.9
 _KNOT_SIDE_S = 1e-6  # path parameter offset of the grid points on either side of a knot
+# Waypoints closer than this to the one kept before them are merged into it. Two knots a few
+# nanoradians apart (a planner's path can repeat a state) put their side grid points out of
+# order, and Drake's Toppra then failed building its trajectory by raising SystemExit: not a
+# RuntimeError, so the whole run ended at once with no result (a 0.6 Hz demo run at 19 s).
+# Below a hundred-thousandth of a radian the path is the same to every check.
+MIN_WAYPOINT_SPACING_RAD = 1e-5
+MIN_GRID_SPACING = 1e-9  # grid points closer than this (path parameter) are one
 
 
 @dataclass
@@ -96,14 +104,46 @@ def _toppra(path, plant, velocity_limit, acceleration_limit):
     options.min_points = TOPPRA_MIN_GRID_POINTS
     knots = np.asarray(path.get_segment_times())
     grid = np.concatenate([Toppra.CalcGridPoints(path, options), knots, knots - _KNOT_SIDE_S, knots + _KNOT_SIDE_S])
-    toppra = Toppra(path, plant, np.unique(np.clip(grid, path.start_time(), path.end_time())))
+    toppra = Toppra(path, plant, _distinct_grid(np.unique(np.clip(grid, path.start_time(), path.end_time()))))
     toppra.AddJointVelocityLimit(-velocity_limit, velocity_limit)
     headroom = TOPPRA_ACCELERATION_MARGIN * np.asarray(acceleration_limit)
     toppra.AddJointAccelerationLimit(-headroom, headroom)
-    s = toppra.SolvePathParameterization()
+    try:
+        s = toppra.SolvePathParameterization()
+    except SystemExit as failure:
+        # Drake's Toppra reports a failed internal check (breaks of its time scaling closer
+        # than machine precision) as SystemExit. It is a path this cannot time, not a request
+        # to end the program: said as the RuntimeError the callers fall back on.
+        raise RuntimeError(f"Toppra could not time this path: {failure}") from None
     if s is None:
         return None
     return PathParameterizedTrajectory(path, s)
+
+
+def _distinct_grid(grid: np.ndarray) -> np.ndarray:
+    """Sorted grid points, both ends kept, without the points between that lie within
+    MIN_GRID_SPACING of the one kept before them or of the end."""
+    kept = [grid[0]]
+    for g in grid[1:-1]:
+        if g - kept[-1] > MIN_GRID_SPACING and grid[-1] - g > MIN_GRID_SPACING:
+            kept.append(g)
+    return np.array(kept + [grid[-1]]) if len(grid) > 1 else np.asarray(grid)
+
+
+def distinct_waypoints(waypoints: np.ndarray) -> np.ndarray:
+    """The waypoints, the first and the last kept, without those between that lie within
+    MIN_WAYPOINT_SPACING_RAD (joint-space norm) of the one kept before them or of the last.
+    Start and end that close are one point: the last."""
+    waypoints = np.asarray(waypoints, dtype=float)
+    first, last = waypoints[0], waypoints[-1]
+    if np.linalg.norm(last - first) <= MIN_WAYPOINT_SPACING_RAD:
+        return last[None, :].copy()
+    kept = [first]
+    for q in waypoints[1:-1]:
+        if np.linalg.norm(q - kept[-1]) > MIN_WAYPOINT_SPACING_RAD \
+                and np.linalg.norm(last - q) > MIN_WAYPOINT_SPACING_RAD:
+            kept.append(q)
+    return np.array(kept + [last])
 
 
 def _spline(waypoints: np.ndarray):
@@ -129,7 +169,7 @@ class LegTiming:
 def time_leg(waypoints: np.ndarray, t0: float, *, plant, velocity_limit: np.ndarray,
              acceleration_limit: np.ndarray, world: PlanningWorld, obstacles=None) -> LegTiming:
     """Timed segments for a leg starting (at rest) at time t0."""
-    waypoints = np.asarray(waypoints, dtype=float)
+    waypoints = distinct_waypoints(waypoints)
     if len(waypoints) < 2 or np.allclose(waypoints[0], waypoints[-1]) and len(waypoints) == 2:
         return LegTiming([TimedSegment(t0, t0, None, waypoints[-1])], 0.0, False)
     path = _spline(waypoints)
