@@ -67,28 +67,38 @@ def test_hold_then_leg_command_holds_until_the_leg_starts():
     assert np.allclose(JointCommandTrajectory.hold(q1, 3.0).value(100.0), q1)
 
 
-def test_waypoints_a_few_nanoradians_apart_are_merged_and_the_leg_is_timed(world, kinematics, description):
-    # A planner's path can repeat a state to within nanoradians. Timing such a path, Drake's
-    # Toppra raised SystemExit (not a RuntimeError: nothing caught it, and a 0.6 Hz demo run
-    # ended at 19 s with no result) for 1-2 of every 6 such repeats here. They are merged now.
-    start = np.array([0.526627, 1.897765, 2.942576, 1.354746, 3.682115, -1.32021])
-    middle = np.array([0.438467, 1.784894, 2.768402, 1.54222, 3.320986, -1.246402])
-    goal = np.array([-0.562498, 2.00936, 2.764062, 1.667247, 2.576148, -1.684885])
+# A leg of the demo's 0.6 Hz runs, from the start pose: the paths below repeat one of its
+# states to within a few nanoradians, as a planner's path can.
+REPEAT_START = np.array([0.526627, 1.897765, 2.942576, 1.354746, 3.682115, -1.32021])
+REPEAT_MIDDLE = np.array([0.438467, 1.784894, 2.768402, 1.54222, 3.320986, -1.246402])
+REPEAT_GOAL = np.array([-0.562498, 2.00936, 2.764062, 1.667247, 2.576148, -1.684885])
+
+
+def _repeating_paths():
+    """Seeded paths with a state repeated at 3.5e-9, 1e-8 and 1e-7 rad: at its start, in its
+    middle and just before its end."""
     rng = np.random.default_rng(1)
     for gap in (3.5e-9, 1e-8, 1e-7):
         for _ in range(6):
             nudge = rng.normal(size=6)
             nudge *= gap / np.linalg.norm(nudge)
-            for waypoints in ([start, start + nudge, middle, goal], [start, middle, middle + nudge, goal],
-                              [start, middle, goal - nudge, goal]):
-                timing = time_leg(np.array(waypoints), 0.0, plant=kinematics.plant,
-                                  velocity_limit=description.velocity_limits * 0.5,
-                                  acceleration_limit=description.acceleration_limits * 0.5, world=world)
-                command = JointCommandTrajectory(timing.trajectory)
-                ts = np.linspace(command.start_time, command.end_time, 400)
-                assert np.all(np.isfinite([command.velocity(t) for t in ts]))
-                np.testing.assert_allclose(command.value(0.0), start, atol=1e-9)
-                np.testing.assert_allclose(command.value(command.end_time), goal, atol=1e-6)
+            yield from (np.array(w) for w in ([REPEAT_START, REPEAT_START + nudge, REPEAT_MIDDLE, REPEAT_GOAL],
+                                              [REPEAT_START, REPEAT_MIDDLE, REPEAT_MIDDLE + nudge, REPEAT_GOAL],
+                                              [REPEAT_START, REPEAT_MIDDLE, REPEAT_GOAL - nudge, REPEAT_GOAL]))
+
+
+def test_waypoints_a_few_nanoradians_apart_are_merged_and_the_leg_is_timed(world, kinematics, description):
+    # Timing such a path, Drake's Toppra raised SystemExit (not a RuntimeError: nothing caught
+    # it, and a 0.6 Hz demo run ended at 19 s with no result) for 1-2 of every 6 repeats here.
+    # They are merged now.
+    for waypoints in _repeating_paths():
+        timing = time_leg(waypoints, 0.0, plant=kinematics.plant, velocity_limit=description.velocity_limits * 0.5,
+                          acceleration_limit=description.acceleration_limits * 0.5, world=world)
+        command = JointCommandTrajectory(timing.trajectory)
+        ts = np.linspace(command.start_time, command.end_time, 400)
+        assert np.all(np.isfinite([command.velocity(t) for t in ts]))
+        np.testing.assert_allclose(command.value(0.0), REPEAT_START, atol=1e-9)
+        np.testing.assert_allclose(command.value(command.end_time), REPEAT_GOAL, atol=1e-6)
 
 
 def test_merging_keeps_both_ends_and_every_waypoint_farther_apart():
@@ -103,21 +113,12 @@ def test_merging_keeps_both_ends_and_every_waypoint_farther_apart():
 def test_a_path_toppra_fails_on_inside_drake_is_a_runtime_error_not_an_exit(kinematics, description):
     # Unmerged, the same repeats make Drake's Toppra raise SystemExit; the callers fall back on
     # a RuntimeError (straight segments, or the next candidate), so that is what comes out.
-    start = np.array([0.526627, 1.897765, 2.942576, 1.354746, 3.682115, -1.32021])
-    middle = np.array([0.438467, 1.784894, 2.768402, 1.54222, 3.320986, -1.246402])
-    goal = np.array([-0.562498, 2.00936, 2.764062, 1.667247, 2.576148, -1.684885])
-    rng = np.random.default_rng(1)
     failures = 0
-    for gap in (3.5e-9, 1e-8, 1e-7):
-        for _ in range(6):
-            nudge = rng.normal(size=6)
-            nudge *= gap / np.linalg.norm(nudge)
-            for waypoints in ([start, start + nudge, middle, goal], [start, middle, middle + nudge, goal]):
-                path = leg_trajectory._spline(np.array(waypoints))
-                try:
-                    leg_trajectory._toppra(path, kinematics.plant, description.velocity_limits * 0.5,
-                                           description.acceleration_limits * 0.5)
-                except RuntimeError as error:
-                    assert "Toppra could not time this path" in str(error)
-                    failures += 1
-    assert failures > 0  # the repeats do trip Toppra (4 of 36 here)
+    for waypoints in _repeating_paths():
+        try:
+            leg_trajectory._toppra(leg_trajectory._spline(waypoints), kinematics.plant,
+                                   description.velocity_limits * 0.5, description.acceleration_limits * 0.5)
+        except RuntimeError as error:
+            assert "Toppra could not time this path" in str(error)
+            failures += 1
+    assert failures > 0  # the repeats do trip Toppra
