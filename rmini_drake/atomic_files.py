@@ -27,5 +27,15 @@ def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
     return path
 
 
+def remove_stale_temporaries(folder: Path, names) -> None:
+    """Removes what an atomic_write of each of `names` in folder left behind when its process
+    was killed (kill -9) between creating its temporary sibling and moving it into place.
+    Only for a folder no other process is writing those files in at the same time."""
+    folder = Path(folder)
+    for name in names:
+        for stale in folder.glob(f".{name}.*{Path(name).suffix}"):
+            stale.unlink(missing_ok=True)
+
+
 def atomic_write_text(path: Path, text: str) -> Path:
     return atomic_write(path, lambda tmp: tmp.write_text(text))

@@ -15,7 +15,7 @@ import fcntl
 import json
 from pathlib import Path
 
-from rmini_drake.atomic_files import atomic_write, atomic_write_text
+from rmini_drake.atomic_files import atomic_write, atomic_write_text, remove_stale_temporaries
 from rmini_drake.errors import RminiUserError
 
 
@@ -51,6 +51,9 @@ class SweepStore:
 
     def record_done(self, trial, result: dict, session: str) -> None:
         folder = self.folder(trial.id)
+        # A sweep killed while writing this trial left a temporary file; this run redoes it.
+        remove_stale_temporaries(folder, [f"{name}.gz" for name in result["files"]]
+                                 + ["trial.json", "summary.json", "failed.json"])
         for name, data in result["files"].items():
             atomic_write(folder / f"{name}.gz", lambda tmp, data=data: tmp.write_bytes(data))
         meta = dict(trial.describe(), status="done", session=session, worker=result["worker"],
@@ -61,6 +64,7 @@ class SweepStore:
 
     def record_failed(self, trial, error: str, session: str) -> None:
         folder = self.folder(trial.id)
+        remove_stale_temporaries(folder, ["trial.json", "failed.json"])
         meta = dict(trial.describe(), status="failed", session=session, error=error)
         atomic_write_text(folder / "trial.json", json.dumps(meta, indent=1, default=str) + "\n")
         atomic_write_text(folder / "failed.json", json.dumps({"id": trial.id, "error": error}) + "\n")

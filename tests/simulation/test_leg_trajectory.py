@@ -110,15 +110,24 @@ def test_merging_keeps_both_ends_and_every_waypoint_farther_apart():
     np.testing.assert_array_equal(distinct_waypoints(np.array([a, a + 1e-7])), (a + 1e-7)[None, :])
 
 
-def test_a_path_toppra_fails_on_inside_drake_is_a_runtime_error_not_an_exit(kinematics, description):
-    # Unmerged, the same repeats make Drake's Toppra raise SystemExit; the callers fall back on
-    # a RuntimeError (straight segments, or the next candidate), so that is what comes out.
-    failures = 0
+def test_a_path_toppra_fails_on_inside_drake_is_a_runtime_error_not_an_exit(kinematics, description, monkeypatch):
+    # Unmerged, the same repeats made Drake's Toppra raise SystemExit (4 of 36 with Python 3.11's
+    # wheels here, none with 3.12's); the callers fall back on a RuntimeError (straight
+    # segments, or the next candidate), so that is what comes out, whichever Toppra trips.
     for waypoints in _repeating_paths():
         try:
             leg_trajectory._toppra(leg_trajectory._spline(waypoints), kinematics.plant,
                                    description.velocity_limits * 0.5, description.acceleration_limits * 0.5)
         except RuntimeError as error:
             assert "Toppra could not time this path" in str(error)
-            failures += 1
-    assert failures > 0  # the repeats do trip Toppra
+    # And where it does trip: a Toppra whose solve fails that way (Drake's own message).
+    failure = "Failure at piecewise_trajectory.cc:19 in PiecewiseTrajectory(): condition failed."
+
+    class TrippingToppra(leg_trajectory.Toppra):
+        def SolvePathParameterization(self):
+            raise SystemExit(failure)
+
+    monkeypatch.setattr(leg_trajectory, "Toppra", TrippingToppra)
+    path = leg_trajectory._spline(np.array([REPEAT_START, REPEAT_MIDDLE, REPEAT_GOAL]))
+    with pytest.raises(RuntimeError, match="Toppra could not time this path: Failure at piecewise_trajectory"):
+        leg_trajectory._toppra(path, kinematics.plant, description.velocity_limits, description.acceleration_limits)
