@@ -12,11 +12,17 @@ from collections.abc import Callable
 from pathlib import Path
 
 
+def _temporary_affixes(name: str) -> tuple[str, str]:
+    """What an atomic_write of the file `name` calls its temporary sibling: prefix, suffix."""
+    return f".{name}.", Path(name).suffix
+
+
 def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
     """Calls write(tmp_path), then moves tmp_path to path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
+    prefix, suffix = _temporary_affixes(path.name)
+    fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=suffix, dir=path.parent)
     os.close(fd)
     try:
         write(Path(tmp))
@@ -33,7 +39,8 @@ def remove_stale_temporaries(folder: Path, names) -> None:
     Only for a folder no other process is writing those files in at the same time."""
     folder = Path(folder)
     for name in names:
-        for stale in folder.glob(f".{name}.*{Path(name).suffix}"):
+        prefix, suffix = _temporary_affixes(name)
+        for stale in folder.glob(f"{prefix}*{suffix}"):
             stale.unlink(missing_ok=True)
 
 
