@@ -120,30 +120,32 @@ def _toppra(path, plant, velocity_limit, acceleration_limit):
     return PathParameterizedTrajectory(path, s)
 
 
+def _thinned(points: list, min_spacing: float, distance) -> list:
+    """points, the first and the last kept, without those between that lie within min_spacing
+    (by `distance`) of the one kept before them or of the last. First and last that close are
+    one point: the last."""
+    first, last = points[0], points[-1]
+    if distance(last, first) <= min_spacing:
+        return [last]
+    kept = [first]
+    for p in points[1:-1]:
+        if distance(p, kept[-1]) > min_spacing and distance(last, p) > min_spacing:
+            kept.append(p)
+    return kept + [last]
+
+
 def _distinct_grid(grid: np.ndarray) -> np.ndarray:
-    """Sorted grid points, both ends kept, without the points between that lie within
-    MIN_GRID_SPACING of the one kept before them or of the end."""
-    kept = [grid[0]]
-    for g in grid[1:-1]:
-        if g - kept[-1] > MIN_GRID_SPACING and grid[-1] - g > MIN_GRID_SPACING:
-            kept.append(g)
-    return np.array(kept + [grid[-1]]) if len(grid) > 1 else np.asarray(grid)
+    """Sorted grid points, both ends kept, without those between within MIN_GRID_SPACING of
+    the one kept before them or of the end."""
+    return np.array(_thinned(np.asarray(grid, dtype=float).tolist(), MIN_GRID_SPACING, lambda a, b: abs(a - b)))
 
 
 def distinct_waypoints(waypoints: np.ndarray) -> np.ndarray:
     """The waypoints, the first and the last kept, without those between that lie within
     MIN_WAYPOINT_SPACING_RAD (joint-space norm) of the one kept before them or of the last.
     Start and end that close are one point: the last."""
-    waypoints = np.asarray(waypoints, dtype=float)
-    first, last = waypoints[0], waypoints[-1]
-    if np.linalg.norm(last - first) <= MIN_WAYPOINT_SPACING_RAD:
-        return last[None, :].copy()
-    kept = [first]
-    for q in waypoints[1:-1]:
-        if np.linalg.norm(q - kept[-1]) > MIN_WAYPOINT_SPACING_RAD \
-                and np.linalg.norm(last - q) > MIN_WAYPOINT_SPACING_RAD:
-            kept.append(q)
-    return np.array(kept + [last])
+    rows = list(np.asarray(waypoints, dtype=float))
+    return np.array(_thinned(rows, MIN_WAYPOINT_SPACING_RAD, lambda a, b: float(np.linalg.norm(a - b))))
 
 
 def _spline(waypoints: np.ndarray):
