@@ -38,7 +38,10 @@ def test_the_readme_hardware_steps_run_a_benchmark_cycle_from_inside_the_margin(
     out = tmp_path / "run"
     diagram = procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", *run, "--lcm-url", lcm_url,
                                         "--output", str(out), "--no-progress"], "diagram"))
-    assert diagram.wait(timeout=120) == 0, (diagram.stderr[-5:], driver.stderr[-8:], arm.output[-8:])
+    # A str message, so pytest prints it whole (a tuple is cut to 240 characters, which hid
+    # the fault the driver named in CI).
+    assert diagram.wait(timeout=120) == 0, "\n".join(
+        ["diagram:", *diagram.stderr[-5:], "driver:", *driver.stderr[-8:], "arm:", *arm.output[-3:]])
     assert any("inside the 0.025 m clearance margin: moving out of it first" in line for line in diagram.stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert not summary["collided"] and summary["station_fault"] is None
