@@ -200,9 +200,14 @@ class ArmLink:
         if (self.info is None or self.last_status_at is None
                 or now - self.last_status_at > self.status_timeout):
             bits |= DriverFault.ARM_SILENT
-        if self._oldest_unacked is not None and now - self._oldest_unacked > self.max_latency:
+        waited = self.unacknowledged_for(now)
+        if waited is not None and waited > self.max_latency:
             bits |= DriverFault.LINK_SLOW
         return int(bits)
+
+    def unacknowledged_for(self, now: float) -> float | None:
+        """Seconds the oldest command not yet acknowledged has waited; None if all are."""
+        return None if self._oldest_unacked is None else now - self._oldest_unacked
 
     def success_rate(self) -> float:
         return sum(self._ack_window) / len(self._ack_window) if self._ack_window else 0.0

@@ -291,11 +291,21 @@ class Driver:
                 why.append(self.safety.jump_detail)
             if verb == "fault" and change & DriverFault.ARM_SILENT and self.link.last_status_at is not None:
                 why.append(f"no valid STATUS for {1e3 * (now - self.link.last_status_at):.0f} ms")
+            if verb == "fault" and change & DriverFault.LINK_SLOW:
+                why.append(self._link_slow_detail(now))
             if verb == "fault" and change & DriverFault.ARM_FAULT:
                 why.append(f"arm fault bits 0x{self.safety.arm_faults:x}")
             names = "|".join(flag.name for flag in DriverFault if change & flag)
             self.log(f"rmini driver: {now - self._started:.3f} s: {verb} {names}"
                      + (f" ({'; '.join(why)})" if why else ""))
+
+    def _link_slow_detail(self, now: float) -> str:
+        """How late the acknowledgement is, and whether the arm is silent or answering without it."""
+        waited = self.link.unacknowledged_for(now) or 0.0
+        detail = f"a command unacknowledged for {1e3 * waited:.0f} ms"
+        if self.link.last_status_at is not None:
+            detail += f"; the arm's last STATUS came {1e3 * (now - self.link.last_status_at):.0f} ms ago"
+        return detail
 
     # -- publishing -------------------------------------------------------------------------------
 

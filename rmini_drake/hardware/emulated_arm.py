@@ -44,6 +44,10 @@ from rmini_drake.hardware.serial_port import baud_of, configure_raw
 from rmini_drake.robot_description import RobotDescription
 
 LOOP_PERIOD = 1e-3
+# A pass of the loop that starts this long after the previous one is told as a `loop_stall`
+# event: a real board never stalls, so a stall is the host machine's (a test's failure on a
+# late acknowledgement can then be laid at the emulator's door, not the driver's).
+LOOP_STALL_S = 0.03
 
 
 @dataclass(frozen=True)
@@ -143,6 +147,8 @@ class EmulatedArm:
         self._pending_corrupt = False
         self._reported = None
         self._start = time.monotonic()
+        self.loop_stalls = 0
+        self.loop_stall_max_s = 0.0
         self.firmware = ArmFirmware(self.arm_config, 0, self._position_urad())
 
     # -- public ----------------------------------------------------------------------------
@@ -151,11 +157,15 @@ class EmulatedArm:
         """The board's main loop, until SIGTERM/SIGINT, the duration, or the disconnect."""
         for sig in (signal.SIGTERM, signal.SIGINT):
             signal.signal(sig, self._request_stop)
-        last_physics = last_stats = time.monotonic()
+        last_physics = last_stats = last_pass = time.monotonic()
+        asleep = 0.0
         reason = "signal"
         try:
             while not self._stop:
                 now = time.monotonic()
+                if now - last_pass > LOOP_STALL_S:
+                    self._tell_stall(now - last_pass, asleep)
+                last_pass = now
                 if self.config.duration is not None and now - self._start >= self.config.duration:
                     reason = "duration"
                     break
@@ -167,7 +177,7 @@ class EmulatedArm:
                     break
                 if self._is_frozen(since_hello):
                     time.sleep(LOOP_PERIOD)
-                    last_physics = time.monotonic()  # a frozen board does not step its motors
+                    last_physics = last_pass = time.monotonic()  # a frozen board does not step its motors
                     continue
                 self.joints.step(from_micro_vector(self.firmware.target_urad), now - last_physics)
                 last_physics = now
@@ -175,7 +185,7 @@ class EmulatedArm:
                 if now - last_stats >= self.config.stats_interval:
                     last_stats = now
                     self.events.event("stats", **self.stats())
-                self._wait(now)
+                asleep = self._wait(now)
         finally:
             self.events.event("stats", reason=reason, **self.stats())
             self.close()
@@ -187,6 +197,7 @@ class EmulatedArm:
                 "rx_injected": vars(self.rx_faults.counters).copy(),
                 "tx_injected": vars(self.tx_faults.counters).copy(),
                 "rx_corrupted_accepted": self.rx_corrupted_accepted, "tx_frames": self.tx_frames,
+                "loop_stalls": self.loop_stalls, "loop_stall_max_ms": round(1e3 * self.loop_stall_max_s, 1),
                 "position": [round(q, 6) for q in self.joints.q]}
 
     def close(self) -> None:
@@ -253,13 +264,23 @@ class EmulatedArm:
         except OSError:
             pass  # nobody is reading: a UART sends into the void
 
-    def _wait(self, now: float) -> None:
-        timeout = LOOP_PERIOD - (time.monotonic() - now)
+    def _wait(self, now: float) -> float:
+        """Waits out the rest of the period (or until the host writes); returns the seconds it took."""
+        began = time.monotonic()
+        timeout = LOOP_PERIOD - (began - now)
         if timeout > 0:
             try:
                 select.select([self.master], [], [], timeout)
             except (OSError, ValueError):
                 time.sleep(timeout)
+        return time.monotonic() - began
+
+    def _tell_stall(self, gap: float, asleep: float) -> None:
+        """A loop pass started `gap` s after the previous; `asleep` of it was the wait for at most
+        one period, so asleep close to gap means the process was not scheduled in time."""
+        self.loop_stalls += 1
+        self.loop_stall_max_s = max(self.loop_stall_max_s, gap)
+        self.events.event("loop_stall", ms=round(1e3 * gap, 1), asleep_ms=round(1e3 * asleep, 1))
 
     # -- faults ---------------------------------------------------------------------------------
 

@@ -289,9 +289,16 @@ class LcmPeer:
 
 
 def realtime(process: ManagedProcess) -> ManagedProcess:
-    """SCHED_RR for a real-time part (the driver, the arm's emulator), as on a real cell, where
-    allowed (root); as it is otherwise. On this shared 2-core machine their 100 Hz loops were
-    otherwise starved past the arm's 200 ms watchdog and the step-timing bounds in CI."""
+    """SCHED_RR for the arm's emulator, as a board's firmware would have its own core, where
+    allowed (root); as it is otherwise. On this shared 2-core machine its 1 kHz loop was
+    otherwise starved past the arm's 200 ms watchdog and the step-timing bounds in CI.
+
+    Apply it once the process has started (EmulatorProcess returns after its pty is printed).
+    Not for the driver: it asks for SCHED_FIFO itself once connected (`--realtime try`), as it
+    would on a cell. Set from spawn, its CPU-heavy start-up (pydrake's import) ran real-time,
+    tripped the kernel's RT throttling and stalled every real-time process here ~100 ms: an
+    independent SCHED_FIFO probe saw 98-105 ms gaps in 5 of 5 runs of the README steps, 0 of 7
+    with the driver left to itself."""
     try:
         os.sched_setscheduler(process.proc.pid, os.SCHED_RR, os.sched_param(10))
     except (AttributeError, PermissionError, OSError):
@@ -313,7 +320,7 @@ class ProcessGroup:
         return self.add(realtime(EmulatorProcess(*extra)))
 
     def driver(self, port: str, lcm_url: str, *extra: str) -> DriverProcess:
-        return self.add(realtime(DriverProcess(port, lcm_url, *extra)))
+        return self.add(DriverProcess(port, lcm_url, *extra))  # real-time by its own request
 
     def peer(self, lcm_url: str, *extra: str) -> PeerProcess:
         return self.add(PeerProcess(lcm_url, *extra))

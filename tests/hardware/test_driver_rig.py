@@ -242,6 +242,9 @@ def test_link_delays_beyond_the_expiry_make_the_driver_hold_and_report_a_slow_li
     assert moved <= description.velocity_limits[0] * (0.1 + 0.05) + 2e-3, f"moved {moved:.3f} rad"
     later = [e["mode"] for e in rig.emulator.events() if e.get("event") == "mode" and e["t"] > hold["t"]]
     assert "tracking" not in later, later  # it never followed the slow link's commands again
+    log = "\n".join(rig.driver.stderr)  # the log says how late the acknowledgement was
+    late = re.search(r"s: fault [A-Z_|]*LINK_SLOW[A-Z_|]* \(.*a command unacknowledged for (\d+) ms", log)
+    assert late is not None and int(late.group(1)) >= 100, log  # the limit, 100 ms, is passed
 
 
 def test_a_republished_command_with_the_same_utime_is_not_fresh_and_the_arm_holds(make_rig):

@@ -184,3 +184,23 @@ def test_a_frozen_board_falls_silent_then_latches_its_watchdog(procs):
     fault = arm.wait_for_event(mode_is("fault"), timeout=1.0)
     assert fault is not None and fault["faults"] == ["watchdog"]
     assert fault["t"] >= unfreeze["t"]  # detected on the first pass after the freeze
+
+
+def test_a_stall_of_the_emulator_process_is_told_as_a_loop_stall_event(procs):
+    # A real board never stalls; the emulator's process can (a busy host), and says so, so a
+    # late acknowledgement in a test can be laid at the host machine's door.
+    import os
+    import signal
+
+    arm = procs.emulator("--stats-interval", "0.2")
+    time.sleep(0.5)
+    assert not [e for e in arm.events() if e.get("event") == "loop_stall"]
+    os.kill(arm.proc.pid, signal.SIGSTOP)
+    time.sleep(0.25)
+    os.kill(arm.proc.pid, signal.SIGCONT)
+    stall = arm.wait_for_event(lambda e: e.get("event") == "loop_stall", timeout=2.0)
+    assert stall is not None and 200 <= stall["ms"] < 2000, stall
+    time.sleep(0.3)
+    arm.stop()
+    stats = arm.last_stats()
+    assert stats["loop_stalls"] >= 1 and stats["loop_stall_max_ms"] >= stall["ms"]

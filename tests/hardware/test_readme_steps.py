@@ -9,7 +9,7 @@ import json
 import re
 import shlex
 
-from harness import PYTHON, ManagedProcess, realtime
+from harness import PYTHON, ManagedProcess
 from helpers import REPO
 
 
@@ -33,15 +33,16 @@ def test_the_readme_hardware_steps_run_a_benchmark_cycle_from_inside_the_margin(
     arm = procs.emulator(*emulate[2:])  # EmulatorProcess adds `emulate-arm --pty` itself
     assert emulate[:2] == ["emulate-arm", "--pty"]
     drive = [arm.path if word == "/dev/pts/N" else word for word in drive]
-    driver = procs.add(realtime(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", *drive, "--lcm-url", lcm_url],
-                                               "driver")))
+    # Real-time by its own request (harness.realtime says why not from spawn).
+    driver = procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", *drive, "--lcm-url", lcm_url], "driver"))
     out = tmp_path / "run"
     diagram = procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", *run, "--lcm-url", lcm_url,
                                         "--output", str(out), "--no-progress"], "diagram"))
     # A str message, so pytest prints it whole (a tuple is cut to 240 characters, which hid
     # the fault the driver named in CI).
     assert diagram.wait(timeout=120) == 0, "\n".join(
-        ["diagram:", *diagram.stderr[-5:], "driver:", *driver.stderr[-8:], "arm:", *arm.output[-3:]])
+        ["diagram:", *diagram.stderr[-5:], "driver:", *driver.stderr[-8:], "arm:",
+         *[line for line in arm.output if "loop_stall" in line][-5:], *arm.output[-1:]])
     assert any("inside the 0.025 m clearance margin: moving out of it first" in line for line in diagram.stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert not summary["collided"] and summary["station_fault"] is None
