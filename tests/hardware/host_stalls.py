@@ -9,10 +9,16 @@ the machine is not running it, so those failures say nothing about the code.
 
 `python host_stalls.py` is the probe: a process at SCHED_FIFO priority 20 (above the driver
 and the emulator; time-shared where that is refused) that sleeps 2 ms at a time and prints
-one JSON line for every wake-up more than `REPORT_S` late. `HostStallWatch` runs it for the
+one JSON line for every wake-up more than `REPORT_S` late. After each wake-up it also sends
+one byte through a pty of its own and times its delivery: the kernel moves pty bytes in a
+time-shared worker thread, which a loaded host can leave waiting while every real-time
+process runs on time (CI on c52a7ca: a command to the emulated arm acknowledged 163 ms late
+while the emulator's loop and the driver's both ran on time). Idle, delivery takes
+0.03-0.09 ms (median); beside the README steps, up to 8-16 ms here. `HostStallWatch` runs it for the
 test session and reads its lines; a hardware test that fails is run again (pytest-rerunfailures'
 `flaky` marker, its condition asked after the attempt) only if the probe saw the host stall
-during that attempt: one wake-up at least `STALL_S` late, or lateness summing to at least
+during that attempt: one wake-up or one pty delivery at least `STALL_S` late, or wake-up
+lateness summing to at least
 `BUSY_FRACTION` of the attempt (and to `BUSY_FLOOR_S`). A failure without a stall fails at once; a re-run that fails
 fails; each re-run is listed at the end of the session with the stall that allowed it.
 """
@@ -21,10 +27,12 @@ from __future__ import annotations
 
 import json
 import os
+import select
 import subprocess
 import sys
 import threading
 import time
+import tty
 
 SLEEP_S = 0.002
 REPORT_S = 0.002  # lateness below this is ordinary timer slack
@@ -47,6 +55,8 @@ def probe(out=sys.stdout) -> None:
         policy = "time-shared"
     out.write(json.dumps({"policy": policy}) + "\n")
     out.flush()
+    master, slave = os.openpty()
+    tty.setraw(slave)
     while True:
         before = time.monotonic()
         time.sleep(SLEEP_S)
@@ -54,6 +64,20 @@ def probe(out=sys.stdout) -> None:
         if late >= REPORT_S:
             out.write(json.dumps({"t": before + SLEEP_S, "late": late}) + "\n")
             out.flush()
+        sent = time.monotonic()
+        delivery = _pty_delivery(master, slave)
+        if delivery >= REPORT_S:
+            out.write(json.dumps({"t": sent, "pty": delivery}) + "\n")
+            out.flush()
+
+
+def _pty_delivery(master: int, slave: int, timeout: float = 1.0) -> float:
+    """Seconds one byte written to the pty's master takes to be readable on its slave."""
+    sent = time.monotonic()
+    os.write(master, b"\0")
+    if select.select([slave], [], [], timeout)[0]:
+        os.read(slave, 64)
+    return time.monotonic() - sent
 
 
 class HostStallWatch:
@@ -62,6 +86,7 @@ class HostStallWatch:
     def __init__(self):
         self.policy = "unknown"
         self._late: list[tuple[float, float]] = []  # (due time, lateness) [monotonic s, s]
+        self._pty: list[tuple[float, float]] = []  # (sent, delivery time) [monotonic s, s]
         self._lock = threading.Lock()
         self._attempt_start: float | None = None
         self._verdict: bool | None = None  # the current attempt's, once asked
@@ -76,6 +101,8 @@ class HostStallWatch:
             with self._lock:
                 if "policy" in report:
                     self.policy = report["policy"]
+                elif "pty" in report:
+                    self._pty.append((report["t"], report["pty"]))
                 else:
                     self._late.append((report["t"], report["late"]))
 
@@ -91,10 +118,12 @@ class HostStallWatch:
         self._attempt_start, self._verdict = time.monotonic(), None
 
     def stall_between(self, start: float, end: float) -> tuple[float, float]:
-        """(worst single lateness, total lateness) [s] the probe reported for wake-ups in [start, end]."""
+        """(worst single lateness, total lateness) [s] the probe reported for wake-ups in [start, end];
+        the worst also counts pty deliveries (not the total: a few ms of delivery is ordinary under load)."""
         with self._lock:
             late = [x for t, x in self._late if start <= t <= end]
-        return max(late, default=0.0), sum(late)
+            pty = [x for t, x in self._pty if start <= t <= end]
+        return max(late + pty, default=0.0), sum(late)
 
     def stalled_between(self, start: float, end: float) -> bool:
         worst, total = self.stall_between(start, end)

@@ -13,9 +13,10 @@ import signal
 import subprocess
 import sys
 import time
+import tty
 from pathlib import Path
 
-from host_stalls import STALL_S, HostStallWatch
+from host_stalls import STALL_S, HostStallWatch, _pty_delivery
 
 HERE = Path(__file__).parent
 
@@ -37,10 +38,36 @@ def test_the_probe_reports_the_time_it_was_not_running():
         os.kill(watch.probe_pid, signal.SIGCONT)
         time.sleep(0.1)
         worst, total = watch.stall_between(start, time.monotonic())
-        assert 0.13 <= worst <= 1.0 and total >= worst
+        # The stop shows as a late wake-up, or as a late pty delivery if it caught the probe
+        # timing one (then the wake-ups' total may miss it).
+        assert 0.13 <= worst <= 1.0
         assert watch.stalled_between(start, time.monotonic())
     finally:
         watch.stop()
+
+
+def test_a_late_pty_delivery_is_a_stall_but_ordinary_delays_do_not_add_up_to_one():
+    watch = HostStallWatch()
+    try:
+        watch._pty[:] = [(10.0, STALL_S)]
+        assert watch.stalled_between(9.0, 12.0)
+        assert not watch.stalled_between(10.5, 12.0)
+        watch._pty[:] = [(10.0 + 0.01 * k, 0.003) for k in range(60)]  # 180 ms of 3 ms deliveries in 0.6 s
+        assert not watch.stalled_between(9.9, 10.7)
+    finally:
+        watch.stop()
+
+
+def test_the_pty_delivery_is_timed_and_gives_up_after_its_timeout():
+    master, slave = os.openpty()
+    other_master, other_slave = os.openpty()
+    try:
+        tty.setraw(slave)
+        assert _pty_delivery(master, slave) < 0.5
+        assert 0.05 <= _pty_delivery(other_master, slave, timeout=0.05) < 0.5  # nothing arrives on slave
+    finally:
+        for fd in (master, slave, other_master, other_slave):
+            os.close(fd)
 
 
 def test_a_stall_is_one_long_wake_up_or_a_busy_share_of_the_attempt():
