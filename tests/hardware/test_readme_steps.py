@@ -42,7 +42,7 @@ def test_the_readme_hardware_steps_run_a_benchmark_cycle_from_inside_the_margin(
     # the fault the driver named in CI).
     assert diagram.wait(timeout=120) == 0, "\n".join(
         ["diagram:", *diagram.stderr[-5:], "driver:", *driver.stderr[-8:], "arm:",
-         *[line for line in arm.output if "loop_stall" in line][-5:], *arm.output[-1:]])
+         *[json.dumps(e) for e in arm.events() if e.get("event") == "loop_stall"][-5:], *arm.output[-1:]])
     assert any("inside the 0.025 m clearance margin: moving out of it first" in line for line in diagram.stderr)
     summary = json.loads((out / "summary.json").read_text())
     assert not summary["collided"] and summary["station_fault"] is None
