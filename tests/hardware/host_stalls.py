@@ -13,14 +13,14 @@ one JSON line for every wake-up more than `REPORT_S` late. After each wake-up it
 one byte through a pty of its own and times its delivery: the kernel moves pty bytes in a
 time-shared worker thread, which a loaded host can leave waiting while every real-time
 process runs on time (CI on c52a7ca: a command to the emulated arm acknowledged 163 ms late
-while the emulator's loop and the driver's both ran on time). Idle, delivery takes
-0.03-0.09 ms (median); beside the README steps, up to 8-16 ms here. `HostStallWatch` runs it for the
-test session and reads its lines; a hardware test that fails is run again (pytest-rerunfailures'
-`flaky` marker, its condition asked after the attempt) only if the probe saw the host stall
-during that attempt: one wake-up or one pty delivery at least `STALL_S` late, or wake-up
-lateness summing to at least
-`BUSY_FRACTION` of the attempt (and to `BUSY_FLOOR_S`). A failure without a stall fails at once; a re-run that fails
-fails; each re-run is listed at the end of the session with the stall that allowed it.
+while the emulator's loop and the driver's both ran on time). Idle, delivery takes 0.03-0.09
+ms (median); beside the README steps, up to 8-16 ms here. `HostStallWatch` runs it for the
+test session and reads its lines; a hardware test that fails is run again
+(pytest-rerunfailures' `flaky` marker, its condition asked after the attempt) only if the
+probe saw the host stall during that attempt: one wake-up or one pty delivery at least
+`STALL_S` late, or wake-up lateness summing to at least `BUSY_FRACTION` of the attempt (and
+to `BUSY_FLOOR_S`). A failure without a stall fails at once; a re-run that fails fails; each
+re-run is listed at the end of the session with the stall that allowed it.
 """
 
 from __future__ import annotations

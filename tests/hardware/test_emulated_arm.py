@@ -1,5 +1,7 @@
 """`rmini emulate-arm --pty` as a process, driven by the test as the host (no driver, no LCM)."""
 
+import os
+import signal
 import time
 
 import pytest
@@ -189,9 +191,6 @@ def test_a_frozen_board_falls_silent_then_latches_its_watchdog(procs):
 def test_a_stall_of_the_emulator_process_is_told_as_a_loop_stall_event(procs):
     # A real board never stalls; the emulator's process can (a busy host), and says so, so a
     # late acknowledgement in a test can be laid at the host machine's door.
-    import os
-    import signal
-
     arm = procs.emulator("--stats-interval", "0.2")
     time.sleep(0.5)
     assert not [e for e in arm.events() if e.get("event") == "loop_stall"]
