@@ -35,7 +35,9 @@ time of the tick, or the fixed latency); the old command runs until then, and th
 command starts from the old command's state at that time (position and velocity
 continuous). A decision that took longer than it assumed is replaced by a plain brake,
 except a leg start's: the leg it found is checked again for a start after the time spent,
-and goes if it is still clear.
+and goes if it is still clear; and a retreat's: from rest, and during a leg, the retreat
+re-timed from the late brake goes if it stays predicted-clear longer than staying would
+(no shorter, in a leg: a brake ends mid-path, in the way the conflict was predicted on).
 """
 
 from __future__ import annotations
@@ -1086,6 +1088,7 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.replan_walls.append(wall)
         self.metrics.reaction_walls.append(wall)
         latency = self._latency(wall)
+        late_retimed = False
         if latency > guess + 1e-9:
             # Took longer than assumed: the plan's start state is stale. Brake from where the
             # arm will really be; a retreat still goes to the refuge it chose (re-timed from
@@ -1115,9 +1118,28 @@ class PredictiveCyclePlanner(LeafSystem):
                     retreat = retimed
                 else:
                     kind, found, retreat = "late_stop", None, None
+            elif kind in ("retreat", "unsafe_retreat") and retreat and s.leg_active:
+                # In a leg, braking and deciding again from rest leaves the arm wherever the
+                # brake ends: mid-path, in the way the conflict was predicted on (a cylinder
+                # sweeping through both poses ran into an arm so stopped mid-crossing, in 10 of
+                # 16 runs). The refuge chosen, re-timed from the late brake point, goes instead
+                # if that stays predicted-clear at least as long as stopping there would.
+                judging = time.perf_counter()
+                retreat = self._late_retreat_in_leg(t, prefix, stop, retreat[-1].q_hold, prediction)
+                # (Judged while the brake runs: with measured latency, a judgement that outlasts
+                # the brake would start the retreat before it was decided.)
+                if retreat is not None and self._latency_model != "fixed" \
+                        and t_eff + time.perf_counter() - judging > stop.stop_time_s:
+                    retreat = None
+                if retreat is None:
+                    kind, found = "late_stop", None
+                else:
+                    late_retimed = True
             else:
                 kind, found, retreat = "late_stop", None, None
         dodging = "; a dodge off the best guess's path" if dodged and kind == "unsafe_retreat" else ""
+        if late_retimed:
+            dodging += f"; decided {latency * 1e3:.0f} ms late, it leaves from where the late brake stops the arm"
         self.metrics.events.append((t, kind, f"predicted conflict at t = {conflict.time_s:.2f} s with obstacle "
                                     f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm){dodging}"))
         centres, _ = prediction.at([t])
@@ -1140,6 +1162,20 @@ class PredictiveCyclePlanner(LeafSystem):
         self.metrics.stops += 1
         return dataclasses.replace(s, command=JointCommandTrajectory(prefix), leg_active=False,
                                    retry_at_s=stop.stop_time_s + settings.retry_delay_s, stopped_since_s=stopped_since)
+
+    def _late_retreat_in_leg(self, t: float, prefix: list, stop, refuge, prediction) -> list | None:
+        """Segments from the late brake's stop to the refuge, or None (stop there instead): the
+        joint-space line must be free of the static scene, and the prefix then the retreat
+        (parked there for hold_horizon_s) must stay predicted-clear no shorter than the prefix
+        then staying at the stop over the same span."""
+        if not self._legs.planner.world.edge_free(stop.stop_q, refuge):
+            return None
+        segments = straight_segments([stop.stop_q, refuge], stop.stop_time_s, self._full_v, self._brake_a)
+        end = segments[-1].t1 + self._settings.hold_horizon_s
+        braking = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
+        going = self._concat(braking, self._checker.sample(JointCommandTrajectory(segments), stop.stop_time_s, end))
+        staying = self._concat(braking, self._checker.hold(stop.stop_q, stop.stop_time_s, end))
+        return segments if self._clear_until(going, prediction) >= self._clear_until(staying, prediction) else None
 
     def _leaving_later(self, q, segments: list, t: float, leave: float):
         """A move from rest at q judged against staying: (q held from t until `leave`, then

@@ -70,6 +70,23 @@ def _samples(command: JointCommandTrajectory, t0, t1, dt=0.002):
     return times, q
 
 
+def _assert_within_limits(times, q, description):
+    """Finite-difference velocity and acceleration of sampled joints within the model's limits."""
+    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
+    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
+    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
+    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+
+
+def _in_the_first_leg(setting):
+    """A dut run to t = 1 s with nothing seen: (dut, simulator, the command of its first leg, still running)."""
+    dut = _dut(setting)
+    simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
+    before = dut.cycle_state(simulator.get_context()).command
+    assert before.end_time > 1.2, "the first leg should be running"
+    return dut, simulator, before
+
+
 def test_ports_are_named(setting):
     dut = _dut(setting)
     assert [dut.get_input_port(i).get_name() for i in range(dut.num_input_ports())] == \
@@ -342,22 +359,16 @@ def test_a_route_round_the_whole_sweep_steps_out_of_it_where_the_sweep_reaches_b
 
 
 def test_a_predicted_conflict_mid_leg_is_reacted_to_without_a_jump_and_within_the_limits(setting):
-    scenario, problem = setting
-    dut = _dut(setting)
-    simulator = _run(dut, ScenePrediction.nothing_seen(1), 1.0)
-    before = dut.cycle_state(simulator.get_context()).command
-    assert before.end_time > 1.2, "the first leg should be running"
+    _, problem = setting
+    dut, simulator, before = _in_the_first_leg(setting)
     # Now an obstacle is seen standing in the arm's way.
     _run(dut, _still(BLOCKER_AHEAD, made_at=1.0), 1.1, simulator=simulator)
     after = dut.cycle_state(simulator.get_context()).command
     assert after is not before
     times, q = _samples(after, 0.9, after.end_time)
-    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
-    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
     description = problem.ik.kinematics.description
     assert np.max(np.abs(np.diff(q, axis=0))) < description.velocity_limits.max() * 0.002 * 1.01  # no jump
-    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
-    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+    _assert_within_limits(times, q, description)
 
 
 def test_the_reaction_keeps_the_committed_past(setting):
@@ -500,11 +511,51 @@ def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_
     leaves = times[moving[0]]
     assert leaves >= at + 0.2 + LATE_JUDGE_S, "it must not leave before the late decision took effect and was judged"
     assert np.max(np.abs(q - problem.start_q)) > 0.1  # away, not a twitch
-    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
-    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
+    _assert_within_limits(times, q, problem.ik.kinematics.description)
+
+
+def test_a_late_retreat_in_a_leg_goes_from_the_late_brake_point_instead_of_stopping_mid_path(setting):
+    # Every reaction takes longer than twice its guess (guessed at 0.1 ms, taking 0.2 s). In a
+    # leg, the late retreat used to become a brake to a stop wherever it ended, mid-path (a
+    # sweeping cylinder ran into the arm so stopped). Here an obstacle comes across the arm's
+    # way at 0.3 m/s: the arm keeps its leg until the late decision takes effect, brakes, and
+    # goes on to the refuge chosen.
+    _, problem = setting
+    dut, simulator, before = _in_the_first_leg(setting)
+    dut._reaction_guess = lambda: 1e-4
+    dut._latency = lambda wall: 0.2
+    crossing = ScenePrediction((ObstaclePrediction(0, True, 1.0, np.array(BLOCKER_AHEAD), np.array([0.0, 0.3, 0.0]),
+                                                   0.003, 0.01, 0.2, 0.2, 0.01, 3.0),))
+    _run(dut, crossing, 1.02, simulator=simulator)
+    first = dut.metrics.events[0]
+    assert first[0] == pytest.approx(1.0) and first[1] in ("retreat", "unsafe_retreat"), dut.metrics.events
+    assert "200 ms late" in first[2] and "late brake" in first[2]
+    after = dut.cycle_state(simulator.get_context()).command
+    poses = [problem.start_q, *dut._refuges]
+    assert any(np.allclose(after.final_position, q) for q in poses), "it must end at rest at a refuge"
+    for t in (1.0, 1.1, 1.2):  # the leg until the late decision takes effect
+        np.testing.assert_allclose(after.value(t), before.value(t), atol=1e-9)
+    times, q = _samples(after, 0.9, after.end_time)
+    _assert_within_limits(times, q, problem.ik.kinematics.description)
+
+
+def test_a_late_retreat_in_a_leg_is_dropped_for_the_stop_when_it_would_meet_the_obstacle_sooner(setting):
+    # Judged against staying at the late brake's stop: a refuge the obstacle stands on is not
+    # gone to; with the obstacle at the stop instead, it is.
+    from rmini_drake.predictive.reactions import brake
+    _, problem = setting
+    dut = _dut(setting)
     description = problem.ik.kinematics.description
-    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
-    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+    middle = 0.5 * (problem.start_q + problem.goal_q)
+    stop = brake(middle, 0.3 * (problem.goal_q - problem.start_q), 2.0, description.acceleration_limits)
+    prefix = [stop.segment]
+    on_the_refuge = _still(GOAL_TOOL, made_at=2.0)
+    assert dut._late_retreat_in_leg(2.0, prefix, stop, problem.goal_q, on_the_refuge) is None
+    tool = problem.ik.kinematics.tool_pose(stop.stop_q).translation()
+    at_the_stop = _still([tool[0], tool[1], 0.5], made_at=2.0)  # the cylinder upright through the tool
+    segments = dut._late_retreat_in_leg(2.0, prefix, stop, problem.start_q, at_the_stop)
+    assert segments is not None and np.allclose(segments[-1].q_hold, problem.start_q)
+    assert segments[0].t0 == pytest.approx(stop.stop_time_s)
 
 
 def test_a_leg_found_by_a_search_slower_than_guessed_is_checked_again_for_its_later_start(setting, monkeypatch):
@@ -817,10 +868,7 @@ def test_a_parked_arm_with_no_leg_goes_to_wait_out_of_a_roaming_obstacles_sweep(
     assert here < planner_module.WAIT_SEPARATION_M <= there and there >= here + planner_module.RELOCATE_GAIN_M
     times, q = _samples(command, 0.0, command.end_time + 0.1)
     np.testing.assert_allclose(q[0], problem.start_q)
-    velocity = np.diff(q, axis=0) / np.diff(times)[:, None]
-    acceleration = np.diff(velocity, axis=0) / np.diff(times)[1:, None]
-    assert np.all(np.abs(velocity) <= description.velocity_limits * 1.01)
-    assert np.all(np.abs(acceleration) <= description.acceleration_limits * 1.05)
+    _assert_within_limits(times, q, description)
     assert problem.world.edge_free(problem.start_q, command.final_position)
     # Once there it stays (searching for legs from there), not bouncing back.
     _run(dut, roams, command.end_time + 2.5, simulator=simulator)
