@@ -1137,11 +1137,11 @@ class PredictiveCyclePlanner(LeafSystem):
                     late_retimed = True
             else:
                 kind, found, retreat = "late_stop", None, None
-        dodging = "; a dodge off the best guess's path" if dodged and kind == "unsafe_retreat" else ""
+        how = "; a dodge off the best guess's path" if dodged and kind == "unsafe_retreat" else ""
         if late_retimed:
-            dodging += f"; decided {latency * 1e3:.0f} ms late, it leaves from where the late brake stops the arm"
+            how += f"; decided {latency * 1e3:.0f} ms late, it leaves from where the late brake stops the arm"
         self.metrics.events.append((t, kind, f"predicted conflict at t = {conflict.time_s:.2f} s with obstacle "
-                                    f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm){dodging}"))
+                                    f"{conflict.obstacle} (slack {conflict.slack_m * 100:.1f} cm){how}"))
         centres, _ = prediction.at([t])
         kw = dict(effective_at_s=t + latency, latency_s=latency, planning_wall_s=wall,
                   snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))
