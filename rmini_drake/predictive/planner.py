@@ -1171,20 +1171,19 @@ class PredictiveCyclePlanner(LeafSystem):
         if not self._legs.planner.world.edge_free(stop.stop_q, refuge):
             return None
         segments = straight_segments([stop.stop_q, refuge], stop.stop_time_s, self._full_v, self._brake_a)
-        end = segments[-1].t1 + self._settings.hold_horizon_s
         braking = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
-        going = self._concat(braking, self._checker.sample(JointCommandTrajectory(segments), stop.stop_time_s, end))
-        staying = self._concat(braking, self._checker.hold(stop.stop_q, stop.stop_time_s, end))
+        going, staying = self._leaving_later(stop.stop_q, segments, t, stop.stop_time_s, lead=braking)
         return segments if self._clear_until(going, prediction) >= self._clear_until(staying, prediction) else None
 
-    def _leaving_later(self, q, segments: list, t: float, leave: float):
-        """A move from rest at q judged against staying: (q held from t until `leave`, then
-        `segments` (which start there) and their end held for hold_horizon_s; q held over the
-        same span)."""
+    def _leaving_later(self, q, segments: list, t: float, leave: float, *, lead: SampledMotion | None = None):
+        """A move from q at `leave` judged against staying there: (the lead, then `segments`
+        (which start there) and their end held for hold_horizon_s; the lead, then q held over
+        the same span). lead: the motion from t to `leave` (default: q held, a move from rest)."""
         end = segments[-1].t1 + self._settings.hold_horizon_s
-        going = self._concat(self._checker.hold(q, t, leave),
-                             self._checker.sample(JointCommandTrajectory(segments), leave, end))
-        return going, self._checker.hold(q, t, end)
+        moving = self._checker.sample(JointCommandTrajectory(segments), leave, end)
+        if lead is None:
+            return self._concat(self._checker.hold(q, t, leave), moving), self._checker.hold(q, t, end)
+        return self._concat(lead, moving), self._concat(lead, self._checker.hold(q, leave, end))
 
     def _dodge(self, stop, prediction, until_s: float):
         """dodge_segments from where the brake stops the arm (seeded by that time: deterministic)."""
