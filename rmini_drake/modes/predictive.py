@@ -52,6 +52,7 @@ def predictive_settings(spec) -> PredictiveSettings:
     return PredictiveSettings(recheck_period_s=1.0 / p.recheck_rate_hz, hold_horizon_s=p.hold_horizon_s,
                               park_through_period=p.park_through_period,
                               visit_between_passes=p.visit_between_passes,
+                              exit_to_refuge=p.exit_to_refuge,
                               wait_out_of_sweeps=p.wait_out_of_sweeps,
                               max_wait_s=p.max_wait_s, accept_margin_m=p.accept_margin_m,
                               accept_taper_m=p.accept_taper_m,

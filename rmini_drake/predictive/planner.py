@@ -24,7 +24,9 @@ arrival whose whole motion, the wait before it and `hold_horizon_s` of parking a
 whole period of a motion learnt periodic: `park_through_period`) keep `accept_margin_m` beyond
 the predicted occupancy is committed. A target such a motion comes back to is still visited
 between its passes when the next leg can leave it, clear, before the obstacle returns
-(`visit_between_passes`). When a leg start finds nothing and the arm is parked in the sweep of
+(`visit_between_passes`); when that next leg has no way out either (both targets in the
+sweep), it goes on from the target to a refuge the motion does not reach, committed with
+the leg (`exit_to_refuge`). When a leg start finds nothing and the arm is parked in the sweep of
 an obstacle that roams (tracked a while, no period learnt: it may turn onto the arm with no
 time to react), the arm goes to wait at a refuge out of that sweep (`wait_out_of_sweeps`,
 waiting.py). Legs accept with a larger
@@ -71,6 +73,7 @@ STUCK_SEARCH_S = 2.0  # a parked arm with a conflict predicted on it still searc
 DODGE_SEED = 1  # dodge_segments' directions, with the time the dodge starts
 DODGE_STEADY_ACCEL_MPS2 = 1.5  # a best guess accelerating more than this is not dodged (see _steady)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
+EXIT_TRIES = 4  # refuges (the quickest reached first) an exit from a target visited between passes tries
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
 LATE_JUDGE_S = 0.05  # a late retreat from rest is judged again within this, and leaves after it
@@ -108,6 +111,10 @@ class PredictiveSettings:
     # ... unless the next leg can leave it, clear, before the obstacle comes back (it is then
     # visited between passes; checked when the leg to it is accepted, from rest only).
     visit_between_passes: bool = True
+    # ... or, when the next leg cannot (its own target inside the sweep too), if the arm can
+    # leave the target, clear, for a refuge that stays clear through the period: the leg is
+    # committed with that exit after it (a cylinder sweeping through both poses: no leg at all).
+    exit_to_refuge: bool = True
     way_out_budget_s: float = 0.15  # wall time one leg-start search may spend checking ways out
     react_horizon_s: float = 1.0  # predicted conflicts closer than this in time are reacted to now
     fallback_bucket_s: float = 0.25  # when nothing is safe, clear-until times this close count as equal
@@ -285,6 +292,7 @@ class PredictiveCyclePlanner(LeafSystem):
         self._static_cache = NewestFirstMemo(256)  # reactions add a start per stop point
         self._region_planner = region_planner  # a MotionPlanner whose world holds REGION_POINTS ghosts per obstacle
         self._region_cache = NewestFirstMemo(64)
+        self._exit_cache = NewestFirstMemo(16)  # ways out of a target to the refuges (_exits_from)
         self._recheck_command = None  # the command whose samples _recheck_motion holds (a cache)
         self._recheck_motion = None
         # (command, prediction) whose re-check last found the rest of the command clear.
@@ -379,9 +387,10 @@ class PredictiveCyclePlanner(LeafSystem):
             # whatever it has just crossed.
             s = new = dataclasses.replace(s, origin_q=s.command.final_position.copy())
         if s.leg_active and t + 1e-9 >= s.leg_end_s:  # the leg ran to its end: the arm is at its target
+            # (A leg committed with an exit to a refuge runs on there: the next leg starts from it.)
             s = dataclasses.replace(s, leg_active=False, legs_completed=s.legs_completed + 1,
                                     next_target=(s.next_target + 1) % len(self._targets),
-                                    retry_at_s=t, stopped_since_s=t)
+                                    retry_at_s=max(t, s.command.end_time), stopped_since_s=t)
             new = s
         # A quiet period (a retreat running to its refuge, or "keep" just decided) holds off
         # re-ranking, except for a conflict closer than urgent_s: a retreat that was the
@@ -680,6 +689,7 @@ class PredictiveCyclePlanner(LeafSystem):
         # Only from rest (a leg start): a reaction's replan is charged while the arm runs on.
         visit = settings.visit_between_passes and prefix_motion is None and park_s > settings.hold_horizon_s
         self.last_search_way_out = None  # s the target stays clear after arrival, when a way out was needed
+        self.last_search_exit = None  # (segments from arrival on to a refuge, refuge index), when that is the way out
         way_out_left = settings.way_out_budget_s
         candidates = [only] if only is not None else self._candidates(q_start, target_index, full, t_ready,
                                                                          routes=prefix_motion is None)
@@ -695,7 +705,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 wait = self._checker.hold(q_start, t_ready, start) if delay > 0 else None
                 parked = self._checker.hold(candidate.motion.qs[-1], arrival, arrival + park_s)
                 leg = candidate.motion.shifted(start)
-                part, way_out_s = "leg", None
+                part, way_out_s, exit_ = "leg", None, None
                 conflict = self._checker.first_conflict(leg, prediction, candidate.margins, cache, order)
                 # Waiting and parking are at rest: they need the re-check's margin, not the leg's.
                 if conflict is None and wait is not None:
@@ -709,8 +719,16 @@ class PredictiveCyclePlanner(LeafSystem):
                         # passes if the next leg can leave, clear, before it returns. (Its own
                         # budget: within the delay search's, it found none on this machine.)
                         checking = time.perf_counter()
-                        if self._way_out(candidate.motion.qs[-1], target_index, arrival, conflict.time_s,
-                                         prediction, park_s=park_s, deadline=checking + way_out_left):
+                        q_target = candidate.motion.qs[-1]
+                        leaves = self._way_out(q_target, target_index, arrival, conflict.time_s, prediction,
+                                               park_s=park_s, deadline=checking + way_out_left)
+                        if not leaves and settings.exit_to_refuge:
+                            # Or on to a refuge out of the motion's reach (the next leg's own
+                            # target in the sweep too).
+                            exit_ = self._exit_to_refuge(q_target, arrival, conflict.time_s, prediction,
+                                                         park_s=park_s, deadline=checking + way_out_left)
+                            leaves = exit_ is not None
+                        if leaves:
                             conflict, way_out_s = None, round(conflict.time_s - arrival, 2)
                         else:
                             part = "way_out"
@@ -726,6 +744,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 if conflict is None:
                     best = (candidate, delay, arrival)
                     self.last_search_way_out = way_out_s
+                    self.last_search_exit = exit_ if way_out_s is not None else None
                     self._found_direct = True
                     break
                 order = _tried_first(order, leg, conflict)
@@ -762,6 +781,51 @@ class PredictiveCyclePlanner(LeafSystem):
             start += settings.wait_step_s
         return False
 
+    def _exit_to_refuge(self, q_target, arrival_s: float, leave_by_s: float, prediction, *, park_s: float,
+                        deadline: float):
+        """A way out of a target visited between passes when the next leg has none: the straight
+        joint line (free of the static scene, timed at the legs' limits) from q_target to one of
+        the EXIT_TRIES refuges quickest to reach, leaving after arrival_s (one tick: it is
+        committed with the leg, no decision at the target) and before leave_by_s, keeping
+        accept_margin on its way and parked at the refuge for park_s. (segments from arrival_s:
+        the wait at the target, then the move; the refuge's index), or None. Stops at `deadline`
+        (wall time)."""
+        settings = self._settings
+        for i, segments, move in self._exits_from(q_target)[:EXIT_TRIES]:
+            q = self._refuges[i]
+            margins = self._accept_margins(move)
+            cache, order = {}, []
+            start = arrival_s + settings.recheck_period_s
+            while start < leave_by_s:
+                if time.perf_counter() >= deadline:
+                    return None
+                motion = move.shifted(start)
+                conflict = self._checker.first_conflict(motion, prediction, margins, cache, order)
+                if conflict is None:
+                    end = start + segments[-1].t1
+                    if self._checker.first_conflict(self._checker.hold(q, end, end + park_s), prediction,
+                                                    settings.react_margin_m) is None:
+                        return [TimedSegment(arrival_s, start, None, q_target)] + _shift(segments, start), i
+                    break  # parked there it is reached within the period: the next refuge
+                order = _tried_first(order, motion, conflict)
+                start += settings.wait_step_s
+        return None
+
+    def _exits_from(self, q_target) -> list:
+        """(refuge index, straight segments from q_target timed at the legs' limits from t = 0, their
+        samples) for every refuge whose line from q_target is free of the static scene, the quickest
+        first; cached per pose (a cycle target: a handful)."""
+        def plan():
+            legs, world = self._legs, self._legs.planner.world
+            exits = []
+            for i, q in enumerate(self._refuges):
+                if world.edge_free(q_target, q):
+                    segments = straight_segments([q_target, q], 0.0, legs.velocity_limit, legs.acceleration_limit)
+                    exits.append((i, segments, self._checker.sample(JointCommandTrajectory(segments), 0.0,
+                                                                    segments[-1].t1)))
+            return sorted(exits, key=lambda exit_: exit_[1][-1].t1)
+        return self._exit_cache.get(tuple(np.round(q_target, 4)), plan)
+
     def _park_horizon(self, prediction) -> float:
         """How long a leg's target must stay predicted-clear after arrival: hold_horizon_s, or
         the longest learnt period of an obstacle seen (park_through_period)."""
@@ -771,11 +835,13 @@ class PredictiveCyclePlanner(LeafSystem):
             horizon = max([horizon] + [min(p, MAX_PARK_HORIZON_S) for p in periods])
         return horizon
 
-    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw):
+    def _commit_leg(self, t: float, s: PredictiveState, prefix: list, candidate, start: float, record_kw, *,
+                    exit_segments: list = ()):
         """The origin (where the arm last came to rest) stays as the tick set it; only before
-        the arm has first come to rest (following the start path) is it the leg's start."""
+        the arm has first come to rest (following the start path) is it the leg's start.
+        exit_segments: what follows the leg's arrival (_exit_to_refuge), part of the command."""
         segments = prefix + [TimedSegment(prefix[-1].t1, start, None, candidate.motion.qs[0])] \
-            + _shift(candidate.segments, start)
+            + _shift(candidate.segments, start) + list(exit_segments)
         record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=True,
                            duration_s=candidate.duration_s, path_length_rad=candidate.path_length_rad,
                            waypoints=candidate.waypoints, **record_kw)
@@ -809,12 +875,20 @@ class PredictiveCyclePlanner(LeafSystem):
                   snapshot=tuple(None if c is None else tuple(c) for c in centres[0]))
         if found is not None and latency <= guess + 1e-9:
             candidate, delay, _ = found
-            if self.last_search_way_out is not None:
+            exit_segments = ()
+            if self.last_search_exit is not None:
+                exit_segments, refuge = self.last_search_exit
+                self.metrics.events.append((t, "visit_between_passes", "the target is clear for "
+                                            f"{self.last_search_way_out:.2f} s after arrival; the arm then goes "
+                                            f"on to refuge {refuge}, out of a periodic obstacle's reach, leaving "
+                                            f"{exit_segments[0].t1 - exit_segments[0].t0:.2f} s after it arrives"))
+            elif self.last_search_way_out is not None:
                 self.metrics.events.append((t, "visit_between_passes", "the target is clear for "
                                             f"{self.last_search_way_out:.2f} s after arrival; the next leg can "
                                             "leave before a periodic obstacle comes back"))
             prefix = [TimedSegment(t, t + guess, None, q_hold)]
-            return self._commit_leg(t, s, prefix, candidate, t + guess + delay, dict(kw, reason=candidate.reason))
+            return self._commit_leg(t, s, prefix, candidate, t + guess + delay, dict(kw, reason=candidate.reason),
+                                    exit_segments=exit_segments)
         if found is None:
             record = LegRecord(index=len(s.log), target=s.next_target, requested_at_s=t, solved=False,
                                reason="no leg keeps clear of the predicted occupancy within max_wait_s", **kw)

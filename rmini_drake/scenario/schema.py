@@ -128,6 +128,9 @@ class PredictiveSpec:
     # ... unless the next leg can leave that pose, clear, before the obstacle comes back: then
     # it is visited between the obstacle's passes.
     visit_between_passes: bool = True
+    # ... or, when the next leg cannot (its own target in the sweep too), if the arm can go on
+    # from the target, clear, to a refuge the motion does not reach within the period.
+    exit_to_refuge: bool = True
     # After a failed leg search, an arm parked within 15 cm of where an obstacle that does not
     # repeat has been lately goes to wait at a refuge out of its sweep (README).
     wait_out_of_sweeps: bool = True

@@ -475,12 +475,55 @@ def test_a_target_inside_a_periodic_sweep_is_visited_between_passes_when_the_nex
     first = arrival + 0.05 + dut._settings.recheck_period_s
     assert not dut._way_out(goal_q, 1, arrival, first + 0.3, at_goal.capped(1.0), park_s=park_s, deadline=np.inf)
     assert dut._way_out(goal_q, 1, arrival, first + 0.55, at_goal.capped(1.0), park_s=park_s, deadline=np.inf)
-    # The cylinder also at the start pose for 1 s of each period: the way out cannot park
-    # there through a period, so there is none, and the leg is refused.
+    # The cylinder also at the start pose for 1 s of each period: the next leg cannot park
+    # there through a period, so it is no way out, and without an exit to a refuge the leg is
+    # refused.
     both = _periodic_visitor(at=GOAL_TOOL, far=far, more_visits=[(START_TOOL, (4.5, 5.5))])
     assert not dut._way_out(goal_q, 1, arrival, 8.5, both.capped(1.0), park_s=park_s, deadline=np.inf)
-    assert dut._search(problem.start_q, 0.0, 0.05, 1, both) is None
-    assert dut.last_search_way_out is None
+    no_exit = _dut(setting, park_through_period=True, visit_between_passes=True, exit_to_refuge=False,
+                   search_budget_s=10.0, way_out_budget_s=10.0)
+    assert no_exit._search(problem.start_q, 0.0, 0.05, 1, both) is None
+    assert no_exit.last_search_way_out is None and no_exit.last_search_exit is None
+
+
+def test_a_target_whose_next_leg_has_no_way_out_is_visited_with_an_exit_to_a_refuge(setting):
+    # Both cycle poses inside a periodic sweep (the goal visited 0.5-1.5 s into each 8 s, the
+    # start 4.5-5.5 s): the next leg cannot leave the goal for a pose that stays clear through
+    # a period, so no leg was ever accepted (a cylinder sweeping through both poses: 0 legs in
+    # 60 s). The leg to the goal is accepted with an exit after it: on from the goal, before
+    # the cylinder comes back, to a refuge that stays clear through the whole period; the
+    # command committed holds the leg and that exit, and the next leg starts from the refuge.
+    scenario, problem = setting
+    description = problem.ik.kinematics.description
+    both = _periodic_visitor(at=GOAL_TOOL, far=[1.6, 0.0, 0.5], more_visits=[(START_TOOL, (4.5, 5.5))])
+    dut = _dut(setting, park_through_period=True, visit_between_passes=True, exit_to_refuge=True,
+               search_budget_s=10.0, way_out_budget_s=10.0)
+    found = dut._search(problem.start_q, 0.0, 0.05, 1, both)
+    assert found is not None
+    candidate, _, arrival = found
+    exit_segments, refuge = dut.last_search_exit
+    refuge_q = dut._refuges[refuge]
+    assert exit_segments[0].t0 == pytest.approx(arrival)
+    assert exit_segments[-1].t1 < 8.5  # reached before the cylinder is back at the goal
+    assert np.allclose(exit_segments[-1].q_hold, refuge_q)
+    assert not np.allclose(refuge_q, problem.start_q) and not np.allclose(refuge_q, problem.goal_q)
+    end = exit_segments[-1].t1
+    react = dut._settings.react_margin_m
+    assert dut._checker.first_conflict(dut._checker.hold(refuge_q, end, end + 8.0), both.capped(1.0), react) is None
+    # Run: the first leg arrives at the goal, is counted, and the arm goes on to the refuge,
+    # continuous and within the limits, where the next leg's search starts once it is there.
+    simulator = _run(dut, both, 0.02)
+    command = dut.cycle_state(simulator.get_context()).command
+    assert np.allclose(command.final_position, refuge_q)
+    assert any(kind == "visit_between_passes" and f"refuge {refuge}" in detail
+               for _, kind, detail in dut.metrics.events), dut.metrics.events
+    _run(dut, both, command.end_time - 0.05, simulator=simulator)
+    state = dut.cycle_state(simulator.get_context())
+    assert state.legs_completed == 1 and state.command is command
+    assert state.retry_at_s == pytest.approx(command.end_time)
+    times, q = _samples(command, 0.0, command.end_time + 0.1)
+    np.testing.assert_allclose(q[-1], refuge_q, atol=1e-9)
+    _assert_within_limits(times, q, description)
 
 
 def test_a_late_retreat_from_rest_is_judged_again_for_its_late_start_instead_of_dropped(setting):
