@@ -744,7 +744,7 @@ class PredictiveCyclePlanner(LeafSystem):
                 if conflict is None:
                     best = (candidate, delay, arrival)
                     self.last_search_way_out = way_out_s
-                    self.last_search_exit = exit_ if way_out_s is not None else None
+                    self.last_search_exit = exit_
                     self._found_direct = True
                     break
                 order = _tried_first(order, leg, conflict)
