@@ -73,6 +73,9 @@ STUCK_SEARCH_S = 2.0  # a parked arm with a conflict predicted on it still searc
 DODGE_SEED = 1  # dodge_segments' directions, with the time the dodge starts
 DODGE_STEADY_ACCEL_MPS2 = 1.5  # a best guess accelerating more than this is not dodged (see _steady)
 REGION_ATTEMPTS = 4  # routes around the sweep planned per (start, target, sweep); the quickest is kept
+# Refuges tied on clear-until (nothing predicted safe) are told apart by their clearance from
+# the best guess up to this (_refuge_order): what a 1.5 m/s obstacle covers in 0.2 s.
+REFUGE_GUESS_CEILING_M = 0.3
 EXIT_TRIES = 4  # refuges (the quickest reached first) an exit from a target visited between passes tries
 MAX_PARK_HORIZON_S = 10.0  # a longer period is not waited through at a target (park_through_period)
 WAY_OUT_SLACK_S = 0.5  # a way out from a target between passes must also work when it leaves this much later
@@ -242,6 +245,10 @@ def _truncate(command: JointCommandTrajectory, t: float) -> list:
             break
         kept.append(dataclasses.replace(s, t1=min(s.t1, t)) if s.t1 > t else s)
     return [s for s in kept if s.t1 >= t - 10.0] or [TimedSegment(t, t, None, command.value(t))]
+
+
+def _same_pose(q, other) -> bool:
+    return other is not None and bool(np.allclose(q, other))
 
 
 def _steady(prediction: ScenePrediction) -> bool:
@@ -968,6 +975,7 @@ class PredictiveCyclePlanner(LeafSystem):
         t_eff = t + guess
         old = s.command
         at_rest = self._at_rest(t, s)
+        reacting = not s.leg_active and t < old.end_time  # a reaction under way (a retreat, a brake)
         stop = brake(old.value(t_eff), old.velocity(t_eff), t_eff, self._brake_a)
         prefix = _truncate(old, t_eff) + ([stop.segment] if stop.segment is not None else [])
         prefix_motion = self._checker.sample(JointCommandTrajectory(prefix), t, stop.stop_time_s)
@@ -1035,8 +1043,11 @@ class PredictiveCyclePlanner(LeafSystem):
         surprise_retreat = kind == "unsafe_retreat"
         dodged = False
         if kind is None:
+            # (The refuge of a retreat under way, else the origin, is kept unless another is
+            # better by the switch gains.)
             retreat, safe, retreat_until = self._retreat(stop, prefix_motion, prediction, s.origin_q,
-                                                         prefix_distances)
+                                                         prefix_distances,
+                                                         preferred=old.final_position if reacting else s.origin_q)
             # When the retreat leaves is known only to within one reaction guess (a slow tick
             # under load re-times it from a later brake point): it must clear the obstacles for
             # every start in that window, not just two (one timed to cross ahead of a box and one
@@ -1127,7 +1138,6 @@ class PredictiveCyclePlanner(LeafSystem):
                 # the settings). Re-ranked at every tick, options that intrude alike swapped
                 # with the noise, each swap braking the arm to start the next, and it stayed
                 # where the obstacle came (a sphere swinging down onto the goal pose).
-                reacting = not s.leg_active and t < old.end_time
                 other = max(stop_rank, retreat_rank)
                 (kept, k_level), (avoids, o_level) = keep_rank[0], other[0]
                 gain = settings.switch_gain_m / settings.nominal_step_m if kept else settings.switch_delay_s / bucket
@@ -1337,23 +1347,66 @@ class PredictiveCyclePlanner(LeafSystem):
         return SampledMotion(np.concatenate([a.times, b.times]), np.vstack([a.qs, b.qs]),
                              np.concatenate([a.arm_step_m, gap, b.arm_step_m]))  # not refinable
 
-    def _retreat(self, stop, prefix_motion, prediction, origin_q=None, prefix_distances=None):
-        """Segments to the refuge that stays predicted-clear longest; whether it is safe; until when it is clear.
-        prefix_distances: the prefix's distances measured so far (first_conflict's cache, same prediction)."""
+    def _refuge_order(self, untils: list, poses: list, t0: float, prediction, preferred=None) -> list:
+        """Sort keys of refuges parked from t0 that stay predicted-clear `untils` (larger first).
+        Some clear for good: all equal (list order: the origin first). Otherwise by clear-until
+        in fallback_bucket_s steps, and within the latest step by the best guess (_guess_key).
+        An obstacle first seen is predicted ~0.5-1 m wide a second ahead: that radius reaches
+        most refuges in the same tenth of a second, whichever side of it they lie on. By list
+        order the tie went to a cycle pose, and a cylinder sweeping through both poses ran the
+        arm down there (its best guess was heading that way). preferred: a pose replaced only by
+        one better by the switch gains (_clear_level, _guess_key)."""
+        settings = self._settings
+        levels = [self._clear_level(until, t0, incumbent=_same_pose(q, preferred)) for until, q in zip(untils, poses)]
+        top = max(levels, default=np.inf)
+        if top == np.inf:
+            return [(level, (0, 0.0)) for level in levels]
+        guess_until = t0 + settings.nominal_horizon_s
+        return [(level, self._guess_key(self._checker.hold(q, t0, guess_until, coarseness=settings.ranking_coarseness),
+                                        prediction, guess_until, incumbent=_same_pose(q, preferred)))
+                 if level == top else (level, (-1, 0.0)) for level, q in zip(levels, poses)]
+
+    def _clear_level(self, until: float, t0: float, *, incumbent: bool = False) -> float:
+        """Clear-until from t0 in fallback_bucket_s steps (inf: clear for good); the incumbent
+        (the preferred pose) switch_delay_s later, as _react's ranking keeps a reaction under way."""
+        if until == np.inf:
+            return np.inf
+        return float(np.floor((until + (self._settings.switch_delay_s if incumbent else 0.0) - t0)
+                              / self._settings.fallback_bucket_s))
+
+    def _guess_key(self, motion: SampledMotion, prediction, until_s: float, *, incumbent: bool = False) -> tuple:
+        """How the motion fares against the best guess up to until_s, larger better: (1, its
+        clearance in nominal_step_m steps up to REFUGE_GUESS_CEILING_M) with no contact, else
+        (0, when it first touches). incumbent (the preferred pose): switch_gain_m more
+        clearance, or its contact switch_delay_s later, as _react's ranking keeps a reaction
+        under way. Without it the guess, moving a few centimetres with the noise, swapped
+        refuges tick to tick, and a first retreat away from the origin was followed by the
+        surprise rule's retreat back to it, then a stop (three reactions in 0.64 s)."""
+        settings = self._settings
+        contact_at, least = self._checker.nominal_guess(motion, prediction, until_s, ceiling_m=REFUGE_GUESS_CEILING_M)
+        if contact_at == np.inf:
+            gain = round(settings.switch_gain_m / settings.nominal_step_m) if incumbent else 0
+            return (1, float(np.floor(least / settings.nominal_step_m)) + gain)
+        return (0, contact_at + (settings.switch_delay_s if incumbent else 0.0))
+
+    def _retreat(self, stop, prefix_motion, prediction, origin_q=None, prefix_distances=None, preferred=None):
+        """Segments to the refuge that stays predicted-clear longest (none for good: the best
+        guess tells apart those clear about as long, _refuge_order); whether it is safe; until when it is clear.
+        prefix_distances: the prefix's distances measured so far (first_conflict's cache, same prediction).
+        preferred: kept unless another refuge is better by the switch gains (see _refuge_order)."""
         settings = self._settings
         world = self._legs.planner.world
         horizon = stop.stop_time_s + np.arange(0.0, 2.0 + settings.hold_horizon_s, 0.1)
         # Where the leg started comes first among equals: the arm was parked there safely.
         poses = ([origin_q] if origin_q is not None else []) + self._refuges
-        scored = list(zip(self._checker.parked_clear_until(poses, horizon[0], horizon[-1], prediction,
-                                                           settings.react_margin_m,
-                                                           coarseness=settings.ranking_coarseness,
-                                                           refine=settings.ranking_coarseness <= 1),
-                          poses))
-        scored.sort(key=lambda item: -item[0])  # stable: ties keep the origin first
+        untils = self._checker.parked_clear_until(poses, horizon[0], horizon[-1], prediction,
+                                                  settings.react_margin_m, coarseness=settings.ranking_coarseness,
+                                                  refine=settings.ranking_coarseness <= 1)
+        keys = self._refuge_order(untils, poses, horizon[0], prediction, preferred)
+        ranked = [q for _, q in sorted(zip(keys, poses), key=lambda item: item[0], reverse=True)]  # stable
         prefix_until = self._clear_until(prefix_motion, prediction, prefix_distances)
         best = None
-        for _, q in scored[:4]:
+        for q in ranked[:4]:
             if not world.edge_free(stop.stop_q, q):
                 continue
             segments = straight_segments([stop.stop_q, q], stop.stop_time_s, self._full_v, self._brake_a)
@@ -1362,12 +1415,20 @@ class PredictiveCyclePlanner(LeafSystem):
             # Compared by how long each stays clear after the brake: the brake is the same for all,
             # and a brake already in conflict made them all tie, so the origin (first) was chosen
             # even where the obstacle was heading (a sphere swinging down onto the pose).
+            # Not clear for good: by clear-until in fallback_bucket_s steps, then the best guess
+            # (the retreat clear longest swung the arm back through a cylinder's path, where the
+            # guess had it come).
             until = self._clear_until(motion, prediction)
-            if best is None or until > best[0]:
-                best = (until, segments)
+            incumbent = _same_pose(q, preferred)
+            key = (np.inf,) if until == np.inf else (
+                self._clear_level(until, stop.stop_time_s, incumbent=incumbent),
+                self._guess_key(motion, prediction, stop.stop_time_s + settings.nominal_horizon_s,
+                                incumbent=incumbent))
+            if best is None or key > best[0]:
+                best = (key, segments, until)
             if until == np.inf:
                 break
         if best is None:
             return [TimedSegment(stop.stop_time_s, stop.stop_time_s, None, stop.stop_q)], False, -np.inf
-        until = min(prefix_until, best[0])
+        until = min(prefix_until, best[2])
         return best[1], until == np.inf, until

@@ -687,6 +687,45 @@ def test_refuges_are_scored_coarsely_and_a_retreat_called_safe_is_clear_at_full_
     assert queries[2.0] < queries[1.0]
 
 
+def test_refuges_that_the_wide_prediction_reaches_alike_are_told_apart_by_the_best_guess(setting):
+    # An obstacle first seen 0.6 m off, its velocity not known (its prediction ~1 m wide a
+    # second ahead), its best guess heading through the goal pose and on into the start pose
+    # where the arm is parked. That radius reaches most refuges in the same tenth of a second,
+    # on whichever side of the guess they lie: by clear-until alone the first few listed were
+    # tried (the cycle poses first), and the arm went where the guess runs. The best guess
+    # tells them apart, and the retreat goes to a refuge it does not reach.
+    from rmini_drake.predictive.prediction import Trend
+    from rmini_drake.predictive.reactions import brake
+    _, problem = setting
+    description = problem.ik.kinematics.description
+    dut = _dut(setting)
+    dut._refuges.append(np.array([0.0, np.pi / 2, 1.4, 0.0, np.pi, 0.0]))  # the arm straight up over its base
+    checker, settings = dut._checker, dut._settings
+    seen_at = np.array([0.5, -0.6, 0.45])
+    towards_goal = np.array([0.46, -0.29, 0.43]) - seen_at  # the goal pose's tool point
+    towards_goal = 0.5 * towards_goal / np.linalg.norm(towards_goal)
+    towards_goal[2] = 0.0
+    unknown = ScenePrediction((dataclasses.replace(
+        ObstaclePrediction(0, True, 0.0, seen_at, np.zeros(3), 0.003, 0.3, 1.0, 1.0, 0.01, 3.0),
+        trend=Trend(seen_at, towards_goal, np.zeros(3))),))
+    poses = [problem.start_q] + dut._refuges
+    stop = brake(problem.start_q, np.zeros(6), 0.0, description.acceleration_limits)
+    untils = checker.parked_clear_until(poses, 0.0, 2.0 + settings.hold_horizon_s, unknown, settings.react_margin_m,
+                                        coarseness=settings.ranking_coarseness, refine=False)
+    assert np.isfinite(untils).all()  # nothing is predicted safe
+    order = dut._refuge_order(untils, poses, 0.0, unknown)
+    top = [i for i, key in enumerate(order) if key[0] == max(order)[0]]
+    assert len(top) > 4  # more tie than the retreat tries
+
+    def guessed_contact(q):
+        return checker.nominal_guess(checker.hold(q, 0.0, settings.nominal_horizon_s), unknown)[0] < np.inf
+    assert guessed_contact(problem.start_q)  # staying meets the guess
+    segments, safe, _ = dut._retreat(stop, checker.hold(stop.stop_q, 0.0, 0.0), unknown, problem.start_q)
+    assert not safe
+    assert not guessed_contact(segments[-1].q_hold)
+    assert any(np.allclose(segments[-1].q_hold, poses[i]) for i in top)
+
+
 def test_a_surprise_heading_for_an_arm_at_rest_is_ranked_and_one_passing_by_is_waited_out(setting):
     # An obstacle whose motion is not known well (a second ahead it may be anywhere within
     # 2 m) dropping onto the arm at rest at the start pose: a surprise. "Stay the course until
