@@ -713,7 +713,7 @@ def test_refuges_that_the_wide_prediction_reaches_alike_are_told_apart_by_the_be
     untils = checker.parked_clear_until(poses, 0.0, 2.0 + settings.hold_horizon_s, unknown, settings.react_margin_m,
                                         coarseness=settings.ranking_coarseness, refine=False)
     assert np.isfinite(untils).all()  # nothing is predicted safe
-    order = dut._refuge_order(untils, poses, 0.0, unknown)
+    order = dut._refuge_order(untils, poses, 0.0, unknown)  # no pose preferred
     top = [i for i, key in enumerate(order) if key[0] == max(order)[0]]
     assert len(top) > 4  # more tie than the retreat tries
 
@@ -724,6 +724,12 @@ def test_refuges_that_the_wide_prediction_reaches_alike_are_told_apart_by_the_be
     assert not safe
     assert not guessed_contact(segments[-1].q_hold)
     assert any(np.allclose(segments[-1].q_hold, poses[i]) for i in top)
+    # A preferred pose (as _react calls it: a retreat under way, else the origin) counts
+    # switch_delay_s longer clear: the origin, clear as long as the rest, is kept, as the
+    # ranking keeps a reaction under way (swapped by the noise, the arm braked at every swap).
+    kept, _, _ = dut._retreat(stop, checker.hold(stop.stop_q, 0.0, 0.0), unknown, problem.start_q,
+                              preferred=problem.start_q)
+    np.testing.assert_allclose(kept[-1].q_hold, problem.start_q)
 
 
 def test_a_surprise_heading_for_an_arm_at_rest_is_ranked_and_one_passing_by_is_waited_out(setting):
