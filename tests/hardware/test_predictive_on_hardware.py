@@ -81,7 +81,9 @@ def test_predictive_mode_on_the_emulated_arm_with_the_obstacle_tracker_over_lcm(
     arm, driver = _arm_and_driver(procs, lcm_url, start_joints)
     tracker = procs.add(ManagedProcess([PYTHON, "-m", "rmini_drake.cli", "obstacle-tracker", str(SCENARIO),
                                         "--lcm-url", lcm_url, *LCM_SOURCE], "tracker"))
-    assert tracker.next_line(60).startswith("rmini obstacle-tracker: cylinder on RMINI_OBSTACLES at 30 Hz")
+    # (120 s: its first import of drake, beside the arm's and the driver's, once took over 60 s
+    # in a fresh environment on this 2-core machine; the line says it started, not how fast.)
+    assert tracker.next_line(120).startswith("rmini obstacle-tracker: cylinder on RMINI_OBSTACLES at 30 Hz")
     out = tmp_path / "hw"
     began = time.monotonic()
     diagram = _run(procs, lcm_url, out, *LCM_SOURCE)
