@@ -1357,14 +1357,15 @@ class PredictiveCyclePlanner(LeafSystem):
         arm down there (its best guess was heading that way). preferred: a pose replaced only by
         one better by the switch gains (_clear_level, _guess_key)."""
         settings = self._settings
-        levels = [self._clear_level(until, t0, incumbent=_same_pose(q, preferred)) for until, q in zip(untils, poses)]
+        incumbents = [_same_pose(q, preferred) for q in poses]
+        levels = [self._clear_level(until, t0, incumbent=inc) for until, inc in zip(untils, incumbents)]
         top = max(levels, default=np.inf)
         if top == np.inf:
             return [(level, (0, 0.0)) for level in levels]
         guess_until = t0 + settings.nominal_horizon_s
         return [(level, self._guess_key(self._checker.hold(q, t0, guess_until, coarseness=settings.ranking_coarseness),
-                                        prediction, guess_until, incumbent=_same_pose(q, preferred)))
-                 if level == top else (level, (-1, 0.0)) for level, q in zip(levels, poses)]
+                                        prediction, guess_until, incumbent=inc))
+                if level == top else (level, (-1, 0.0)) for level, q, inc in zip(levels, poses, incumbents)]
 
     def _clear_level(self, until: float, t0: float, *, incumbent: bool = False) -> float:
         """Clear-until from t0 in fallback_bucket_s steps (inf: clear for good); the incumbent
