@@ -1,6 +1,6 @@
 """Writes a held-out battery drawn at random: scenarios/r3_*.yaml and predictive_random3.yaml
 (seed 2027), r4_* (seed 2028), r5_* (seed 2029), r6_* (seed 2030), r8_* (seed 2032), each with its
-predictive_randomN.yaml, or r7_* (seed 2031, kind "mixed": two obstacles at once, see mixed()).
+predictive_randomN.yaml, or r7_* (seed 2031) and r9_* (seed 2033), kind "mixed": two obstacles at once, see mixed().
 
 The first two batteries were motions a person chose; this one is drawn from a stated
 distribution, so nobody picked where the obstacles go. Written on 2026-12-20 before
@@ -26,6 +26,7 @@ joint-space crossing between them, so such a contact can be told from a predicti
     .venv/bin/python tools/random_motions.py scenarios 2030 r6     # r6 (drawn 2026-12-24, on a frozen build)
     .venv/bin/python tools/random_motions.py scenarios 2031 r7 mixed   # r7: two obstacles, a worse sensor (mixed())
     .venv/bin/python tools/random_motions.py scenarios 2032 r8     # r8 (drawn 2026-12-25, on a frozen build)
+    .venv/bin/python tools/random_motions.py scenarios 2033 r9 mixed   # r9: as r7 (drawn 2026-12-25, on a frozen build)
 """
 
 import os
