@@ -31,6 +31,7 @@ def clearance_grid(scenario_path: str, t0: float, t1: float, *, step_s: float = 
     distances = ObstacleDistances(problem.world, 0.5)
     times = np.arange(t0, t1 + 1e-9, step_s)
     along = np.linspace(0.0, 1.0, fractions)
+    crossing = [problem.start_q + f * (problem.goal_q - problem.start_q) for f in along]
     grid = np.full((len(times), len(along)), np.inf)
     for i, t in enumerate(times):
         samples = [o.motion.sample(t) for o in loaded.moving_obstacles]
@@ -38,8 +39,7 @@ def clearance_grid(scenario_path: str, t0: float, t1: float, *, step_s: float = 
         if not present.any():
             continue
         placed = [s.position if s.present else None for s in samples]
-        for j, f in enumerate(along):
-            q = problem.start_q + f * (problem.goal_q - problem.start_q)
+        for j, q in enumerate(crossing):
             grid[i, j] = float(np.min(distances.distances(q, placed)[present]))
     return times, along, grid
 
